@@ -1,0 +1,31 @@
+# Two commands are all the set-up a user needs: `make demo` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test bench venv clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP): $(PY) pyproject.toml
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[all,test]"
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+demo: $(STAMP)
+	$(PY) -m contactnet.demo
+
+test: $(STAMP)
+	$(PY) -m pytest -q tests
+
+# comparison codes (OVITO, freud) go into the benchmark environment only, best effort
+bench: $(STAMP)
+	-$(PY) -m pip install --quiet psutil freud-analysis ovito
+	$(PY) benchmarks/run_all.py $(ARGS)
+
+clean:
+	rm -rf $(VENV) build *.egg-info src/*.egg-info

@@ -1,0 +1,224 @@
+"""numba kernels shared by the top-level modules (box geometry, contact search).
+
+Kernels take arrays only (``float64`` values, ``int64`` indices, preallocated
+outputs) and do no validation; their public wrappers live in :mod:`box` and
+:mod:`contacts`.  Slow reference versions are in ``tests/naive.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._numba import njit
+
+
+@njit
+def wrap_vector(dr, cell, periodic):
+    """Minimum image of one pair vector, in place (SPEC.md section 1).
+
+    ``cell`` is the (d, d) upper-triangular cell matrix whose columns are the
+    box vectors; periodic axes are wrapped from the last (z, then y) to the
+    first (x), so that a sheared image first fixes ``dy`` (shifting ``dx`` by
+    the tilt) and then ``dx``.
+    """
+    d = dr.shape[0]
+    for axis in range(d - 1, -1, -1):
+        if periodic[axis]:
+            n = np.floor(dr[axis] / cell[axis, axis] + 0.5)
+            if n != 0.0:
+                for c in range(axis + 1):
+                    dr[c] -= n * cell[c, axis]
+
+
+@njit
+def minimum_image_many(dr, cell, periodic, out):
+    """Minimum image of every row of ``dr`` (n, d) into ``out`` (n, d)."""
+    n, d = dr.shape
+    tmp = np.empty(d)
+    for p in range(n):
+        for c in range(d):
+            tmp[c] = dr[p, c]
+        wrap_vector(tmp, cell, periodic)
+        for c in range(d):
+            out[p, c] = tmp[c]
+
+
+@njit
+def pair_vectors(positions, i, j, cell, periodic, out):
+    """``out[c] = minimum_image(positions[j[c]] - positions[i[c]])``."""
+    n = i.shape[0]
+    d = positions.shape[1]
+    tmp = np.empty(d)
+    for c in range(n):
+        for a in range(d):
+            tmp[a] = positions[j[c], a] - positions[i[c], a]
+        wrap_vector(tmp, cell, periodic)
+        for a in range(d):
+            out[c, a] = tmp[a]
+
+
+@njit
+def cell_assign(frac, n_cells, periodic):
+    """Integer cell index per particle from fractional coordinates.
+
+    ``frac`` (N, d) are fractional coordinates (wrapped into [0, 1) on
+    periodic axes); non-periodic axes are clipped to the outer cells.
+    Returns the flat cell index (N,) int64.
+    """
+    n, d = frac.shape
+    out = np.empty(n, np.int64)
+    for p in range(n):
+        flat = 0
+        for a in range(d - 1, -1, -1):
+            c = np.int64(np.floor(frac[p, a] * n_cells[a]))
+            if c < 0:
+                c = 0 if not periodic[a] else (c % n_cells[a])
+            if c >= n_cells[a]:
+                c = n_cells[a] - 1 if not periodic[a] else (c % n_cells[a])
+            flat = flat * n_cells[a] + c
+        out[p] = flat
+    return out
+
+
+@njit
+def _neighbour_offsets(n_cells, periodic, d):
+    """All distinct neighbour-cell offsets in {-1, 0, 1}^d, as (M, d) int64.
+
+    On a periodic axis with fewer than three cells, -1 and +1 would land on
+    the same cell; only distinct offsets are kept so that no pair is counted
+    twice.
+    """
+    per_axis = np.zeros((d, 3), np.int64)
+    counts = np.zeros(d, np.int64)
+    for a in range(d):
+        if periodic[a] and n_cells[a] == 1:
+            per_axis[a, 0] = 0
+            counts[a] = 1
+        elif periodic[a] and n_cells[a] == 2:
+            per_axis[a, 0] = 0
+            per_axis[a, 1] = 1
+            counts[a] = 2
+        else:
+            per_axis[a, 0] = -1
+            per_axis[a, 1] = 0
+            per_axis[a, 2] = 1
+            counts[a] = 3
+    total = 1
+    for a in range(d):
+        total *= counts[a]
+    out = np.empty((total, d), np.int64)
+    for m in range(total):
+        rem = m
+        for a in range(d):
+            out[m, a] = per_axis[a, rem % counts[a]]
+            rem //= counts[a]
+    return out
+
+
+@njit
+def neighbour_pairs(positions, radii, frac, cell, periodic, n_cells, max_gap, rel_tol, capacity):
+    """Cell-list search for pairs with surface gap below a threshold.
+
+    A pair (i, j), i < j, is kept when
+    ``|r_ij| - a_i - a_j < max_gap + rel_tol * min(a_i, a_j)``.
+    The cells tile fractional space; ``n_cells`` is chosen by the caller so
+    that each cell is at least the cut-off wide in real space, under any tilt.
+
+    Returns ``(i, j, branch, count)``; when ``count > capacity`` the outputs
+    are incomplete and the caller must call again with a larger capacity.
+    """
+    n, d = positions.shape
+    cell_of = cell_assign(frac, n_cells, periodic)
+    n_total = 1
+    for a in range(d):
+        n_total *= n_cells[a]
+    # counting sort of particles by cell
+    head = np.zeros(n_total + 1, np.int64)
+    for p in range(n):
+        head[cell_of[p] + 1] += 1
+    for c in range(n_total):
+        head[c + 1] += head[c]
+    order = np.empty(n, np.int64)
+    fill = head[:-1].copy()
+    for p in range(n):
+        c = cell_of[p]
+        order[fill[c]] = p
+        fill[c] += 1
+    offsets = _neighbour_offsets(n_cells, periodic, d)
+    n_off = offsets.shape[0]
+    out_i = np.empty(capacity, np.int64)
+    out_j = np.empty(capacity, np.int64)
+    out_b = np.empty((capacity, d), np.float64)
+    count = 0
+    coord = np.empty(d, np.int64)
+    nb = np.empty(d, np.int64)
+    dr = np.empty(d)
+    for p in range(n):
+        c = cell_of[p]
+        rem = c
+        for a in range(d):
+            coord[a] = rem % n_cells[a]
+            rem //= n_cells[a]
+        for m in range(n_off):
+            ok = True
+            flat = 0
+            for a in range(d - 1, -1, -1):
+                v = coord[a] + offsets[m, a]
+                if v < 0 or v >= n_cells[a]:
+                    if periodic[a]:
+                        v = v % n_cells[a]
+                    else:
+                        ok = False
+                        break
+                nb[a] = v
+                flat = flat * n_cells[a] + v
+            if not ok:
+                continue
+            for s in range(head[flat], head[flat + 1]):
+                q = order[s]
+                if q <= p:
+                    continue
+                for a in range(d):
+                    dr[a] = positions[q, a] - positions[p, a]
+                wrap_vector(dr, cell, periodic)
+                r2 = 0.0
+                for a in range(d):
+                    r2 += dr[a] * dr[a]
+                amin = radii[p] if radii[p] < radii[q] else radii[q]
+                reach = radii[p] + radii[q] + max_gap + rel_tol * amin
+                if r2 < reach * reach:
+                    if np.sqrt(r2) - radii[p] - radii[q] < max_gap + rel_tol * amin:
+                        if count < capacity:
+                            out_i[count] = p
+                            out_j[count] = q
+                            for a in range(d):
+                                out_b[count, a] = dr[a]
+                        count += 1
+    return out_i, out_j, out_b, count
+
+
+@njit
+def coulomb_states(normal_force, tangential_force, mu, eps, out):
+    """SPEC.md section 1: 1 sliding when ``|f_t| >= mu f_n (1 - eps)``, else 2.
+
+    A pair that carries no force at all (``f_n <= 0`` and ``f_t = 0``: listed
+    by the source but not touching) gets state 0; ``mu == 0`` gives state 3
+    (frictionless contact).  ``mu = inf`` never slides.
+    """
+    n, d = tangential_force.shape
+    for c in range(n):
+        fn = normal_force[c]
+        ft2 = 0.0
+        for a in range(d):
+            ft2 += tangential_force[c, a] * tangential_force[c, a]
+        if fn <= 0.0 and ft2 == 0.0:
+            out[c] = 0
+            continue
+        if mu == 0.0:
+            out[c] = 3
+            continue
+        limit = mu * (fn if fn > 0.0 else 0.0) * (1.0 - eps)
+        if np.isfinite(limit) and np.sqrt(ft2) >= limit:
+            out[c] = 1
+        else:
+            out[c] = 2

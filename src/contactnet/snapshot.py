@@ -1,0 +1,358 @@
+"""The data model everything shares: :class:`Contacts` and :class:`Snapshot` (SPEC.md section 1)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Mapping
+
+import numpy as np
+
+from . import _kernels
+from ._validation import as_float_array, as_index_array, check_length, check_scalar
+from .box import Box
+from .errors import ValidationError
+
+__all__ = ["Contacts", "Snapshot", "LUBRICATED", "SLIDING", "NON_SLIDING", "FRICTIONLESS", "STATE_NAMES"]
+
+#: Contact states of SPEC.md section 1.
+LUBRICATED = 0
+SLIDING = 1
+NON_SLIDING = 2
+FRICTIONLESS = 3
+STATE_NAMES = {0: "lubricated", 1: "sliding", 2: "non-sliding", 3: "frictionless"}
+
+_FORCE_KINDS = ("lubrication_force", "repulsive_force")
+
+
+def _optional_vectors(x, name, n, d=None):
+    if x is None:
+        return None
+    arr = as_float_array(x, name, (None, None) if d is None else (None, d))
+    check_length(name, arr, n, "contact")
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """Pairs of particles in contact or interacting, with their state and forces.
+
+    Parameters
+    ----------
+    i, j : array_like of int, shape (N_c,)
+        Particle indices (0-based positions in the snapshot's arrays, not
+        file ids).  ``i != j``; each unordered pair at most once.
+    state : array_like of int, shape (N_c,), optional
+        0 lubricated / not touching, 1 sliding frictional, 2 non-sliding
+        frictional, 3 frictionless contact.  ``None``: unknown (rigidity then
+        treats every pair as a non-sliding contact, the ``mu -> inf`` limit,
+        unless forces and ``mu`` allow :func:`contactnet.classify_contacts`).
+    normal_force : array_like, shape (N_c,), optional
+        Normal contact force magnitude, positive when repulsive (pushing i
+        away from j).  The normal force ON i BY j is ``-f_n r_ij/|r_ij|``.
+    tangential_force : array_like, shape (N_c, d), optional
+        Tangential contact force exerted BY j ON i.
+    branch : array_like, shape (N_c, d), optional
+        ``r_ij = r_j - r_i`` as the source used it (minimum image).  When
+        absent it is derived from positions with :meth:`Box.minimum_image`.
+    lubrication_force, repulsive_force : array_like, shape (N_c, d), optional
+        Hydrodynamic (lubrication) and repulsive force vectors exerted BY j
+        ON i, kept apart from the contact force for the stress split of
+        SPEC.md section 4.
+    properties : mapping of str to array, optional
+        Further per-contact columns (shape (N_c, ...)) reachable by name.
+
+    Raises
+    ------
+    ValidationError
+        Mismatched lengths, non-integer indices, a self-contact, a state
+        outside 0..3, or non-finite forces; the message names the array and
+        the first offending index.
+
+    Examples
+    --------
+    >>> c = Contacts([0, 1], [1, 2], state=[2, 1])
+    >>> len(c)
+    2
+    """
+
+    i: np.ndarray
+    j: np.ndarray
+    state: np.ndarray | None = None
+    normal_force: np.ndarray | None = None
+    tangential_force: np.ndarray | None = None
+    branch: np.ndarray | None = None
+    lubrication_force: np.ndarray | None = None
+    repulsive_force: np.ndarray | None = None
+    properties: Mapping[str, np.ndarray] = field(default_factory=dict)
+
+    def __post_init__(self):
+        i = as_index_array(self.i, "i")
+        j = as_index_array(self.j, "j")
+        check_length("j", j, len(i), "entry of 'i'")
+        n = len(i)
+        same = i == j
+        if same.any():
+            c = int(np.argmax(same))
+            raise ValidationError(f"contact {c} joins particle {i[c]} to itself (i == j); self-contacts are not allowed",
+                                  name="i", index=c)
+        state = self.state
+        if state is not None:
+            state = as_index_array(state, "state")
+            check_length("state", state, n, "contact")
+            bad = state > 3
+            if bad.any():
+                c = int(np.argmax(bad))
+                raise ValidationError(
+                    f"array 'state' has value {state[c]} at index {c}; expected 0 (lubricated), 1 (sliding), "
+                    f"2 (non-sliding) or 3 (frictionless)", name="state", index=c)
+        fn = self.normal_force
+        if fn is not None:
+            fn = as_float_array(fn, "normal_force", (None,))
+            check_length("normal_force", fn, n, "contact")
+        ft = _optional_vectors(self.tangential_force, "tangential_force", n)
+        br = _optional_vectors(self.branch, "branch", n)
+        d = None
+        for name, arr in (("tangential_force", ft), ("branch", br)):
+            if arr is not None:
+                if d is not None and arr.shape[1] != d:
+                    raise ValidationError(f"array '{name}' has {arr.shape[1]} columns; expected {d} like the others",
+                                          name=name)
+                d = arr.shape[1]
+        extras = {}
+        for name in _FORCE_KINDS:
+            extras[name] = _optional_vectors(getattr(self, name), name, n, d)
+        props = {}
+        for key, value in dict(self.properties).items():
+            arr = np.asarray(value)
+            check_length(f"properties[{key!r}]", arr, n, "contact")
+            props[key] = arr
+        for name, value in (("i", i), ("j", j), ("state", state), ("normal_force", fn), ("tangential_force", ft),
+                            ("branch", br), ("properties", props)):
+            object.__setattr__(self, name, value)
+        for name, value in extras.items():
+            object.__setattr__(self, name, value)
+
+    def __len__(self) -> int:
+        return int(self.i.shape[0])
+
+    @property
+    def n_contacts(self) -> int:
+        """Number of pairs N_c."""
+        return len(self)
+
+    @property
+    def pairs(self) -> np.ndarray:
+        """(N_c, 2) int64 array of ``(i, j)``."""
+        return np.stack([self.i, self.j], axis=1)
+
+    def select(self, mask) -> "Contacts":
+        """The subset of pairs given by a boolean mask or index array (N_c,)."""
+        mask = np.asarray(mask)
+
+        def take(a):
+            return None if a is None else a[mask]
+
+        return Contacts(self.i[mask], self.j[mask], take(self.state), take(self.normal_force),
+                        take(self.tangential_force), take(self.branch), take(self.lubrication_force),
+                        take(self.repulsive_force), {k: v[mask] for k, v in self.properties.items()})
+
+    def replace(self, **changes) -> "Contacts":
+        """A copy with some fields replaced (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def check_indices(self, n_particles: int) -> None:
+        """Raise :class:`ValidationError` unless every index is below ``n_particles``
+        and no unordered pair appears twice."""
+        for name, arr in (("i", self.i), ("j", self.j)):
+            bad = arr >= n_particles
+            if bad.any():
+                c = int(np.argmax(bad))
+                raise ValidationError(
+                    f"array '{name}' of contacts has index {arr[c]} at contact {c}; the snapshot has "
+                    f"{n_particles} particles (expected 0 <= index < {n_particles})", name=name, index=c)
+        if len(self) > 1:
+            lo = np.minimum(self.i, self.j)
+            hi = np.maximum(self.i, self.j)
+            key = lo * np.int64(n_particles) + hi
+            order = np.argsort(key, kind="stable")
+            dup = key[order[1:]] == key[order[:-1]]
+            if dup.any():
+                k = int(np.argmax(dup))
+                a, b = int(order[k]), int(order[k + 1])
+                raise ValidationError(
+                    f"contacts {a} and {b} both join particles {lo[a]} and {hi[a]}; each pair may appear once "
+                    f"(merge duplicate rows before building Contacts)", name="i", index=b)
+
+
+@dataclass(frozen=True, eq=False)
+class Snapshot:
+    """One instant of a particle simulation (SPEC.md section 1).
+
+    Parameters
+    ----------
+    positions : array_like, shape (N, d)
+        Particle centres.  Need not be wrapped into the box.
+    radii : array_like, shape (N,)
+        Radii, > 0.
+    box : Box
+        The simulation box (d must match ``positions``).
+    contacts : Contacts, optional
+        Pairs with states and forces; indices refer to rows of ``positions``.
+    species : array_like of int, shape (N,), optional
+        Species label (e.g. 0 small, 1 large).
+    velocities : array_like, shape (N, d), optional
+    angular_velocities : array_like, shape (N,) in 2D or (N, 3) in 3D, optional
+    ids : array_like of int, shape (N,), optional
+        Particle ids of the source (LAMMPS atom ids); unique.
+    time : float, optional
+    timestep : int, optional
+    strain : float, optional
+    properties : mapping of str to array, optional
+        Further per-particle columns, shape (N, ...), reachable by name.
+    stresslets : mapping of str to array, optional
+        Per-particle stresslets ``S_i`` by force kind (``"contact"``,
+        ``"hydrodynamic"``, ``"repulsive"``, ...), each shape (N, d, d).
+
+    Raises
+    ------
+    ValidationError
+        NaN or infinite positions, non-positive radii, mismatched lengths,
+        contact indices out of range, duplicate pairs, duplicate ids.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> snap = Snapshot(np.zeros((2, 2)) + [[0, 0], [2, 0]], [1.0, 1.0], Box([10.0, 10.0]))
+    >>> snap.n_particles, snap.dim
+    (2, 2)
+    """
+
+    positions: np.ndarray
+    radii: np.ndarray
+    box: Box
+    contacts: Contacts | None = None
+    species: np.ndarray | None = None
+    velocities: np.ndarray | None = None
+    angular_velocities: np.ndarray | None = None
+    ids: np.ndarray | None = None
+    time: float | None = None
+    timestep: int | None = None
+    strain: float | None = None
+    properties: Mapping[str, np.ndarray] = field(default_factory=dict)
+    stresslets: Mapping[str, np.ndarray] = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not isinstance(self.box, Box):
+            raise ValidationError(f"'box' must be a contactnet.Box (got {type(self.box).__name__})", name="box")
+        d = self.box.dim
+        pos = as_float_array(self.positions, "positions", (None, d))
+        n = pos.shape[0]
+        radii = as_float_array(self.radii, "radii", (None,), positive=True)
+        check_length("radii", radii, n, "particle")
+        species = None if self.species is None else as_index_array(self.species, "species")
+        if species is not None:
+            check_length("species", species, n, "particle")
+        vel = None if self.velocities is None else as_float_array(self.velocities, "velocities", (None, d))
+        if vel is not None:
+            check_length("velocities", vel, n, "particle")
+        omega = self.angular_velocities
+        if omega is not None:
+            omega = as_float_array(omega, "angular_velocities", (None,) if d == 2 else (None, 3))
+            check_length("angular_velocities", omega, n, "particle")
+        ids = self.ids
+        if ids is not None:
+            ids = np.ascontiguousarray(np.asarray(ids), dtype=np.int64) if np.asarray(ids).dtype.kind in "iu" \
+                else as_index_array(ids, "ids")
+            check_length("ids", ids, n, "particle")
+            if n > 1:
+                srt = np.sort(ids)
+                dup = srt[1:] == srt[:-1]
+                if dup.any():
+                    raise ValidationError(f"array 'ids' holds id {srt[1:][dup][0]} more than once; ids must be unique",
+                                          name="ids")
+        if self.contacts is not None:
+            if not isinstance(self.contacts, Contacts):
+                raise ValidationError("'contacts' must be a contactnet.Contacts", name="contacts")
+            self.contacts.check_indices(n)
+            for name in ("tangential_force", "branch", "lubrication_force", "repulsive_force"):
+                arr = getattr(self.contacts, name)
+                if arr is not None and arr.shape[1] != d:
+                    raise ValidationError(f"contacts array '{name}' has {arr.shape[1]} columns; the box is {d}D",
+                                          name=name)
+        props = {}
+        for key, value in dict(self.properties).items():
+            arr = np.asarray(value)
+            check_length(f"properties[{key!r}]", arr, n, "particle")
+            props[key] = arr
+        stresslets = {}
+        for key, value in dict(self.stresslets).items():
+            arr = as_float_array(value, f"stresslets[{key!r}]", (None, d, d))
+            check_length(f"stresslets[{key!r}]", arr, n, "particle")
+            stresslets[key] = arr
+        time = None if self.time is None else check_scalar(self.time, "time")
+        strain = None if self.strain is None else check_scalar(self.strain, "strain")
+        timestep = None if self.timestep is None else int(self.timestep)
+        for name, value in (("positions", pos), ("radii", radii), ("species", species), ("velocities", vel),
+                            ("angular_velocities", omega), ("ids", ids), ("properties", props),
+                            ("stresslets", stresslets), ("time", time), ("strain", strain), ("timestep", timestep)):
+            object.__setattr__(self, name, value)
+
+    # ------------------------------------------------------------------
+    @property
+    def n_particles(self) -> int:
+        """Number of particles N."""
+        return int(self.positions.shape[0])
+
+    @property
+    def dim(self) -> int:
+        """Spatial dimension d."""
+        return self.box.dim
+
+    def __len__(self) -> int:
+        return self.n_particles
+
+    def replace(self, **changes) -> "Snapshot":
+        """A copy with some fields replaced (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def with_contacts(self, contacts: Contacts | None) -> "Snapshot":
+        """The same snapshot with another contact list."""
+        return dataclasses.replace(self, contacts=contacts)
+
+    def require_contacts(self) -> Contacts:
+        """The contact list, or a clear error when the snapshot has none."""
+        if self.contacts is None:
+            raise ValidationError("this snapshot has no contacts; read a contact file or call "
+                                  "contactnet.find_contacts(snapshot) first", name="contacts")
+        return self.contacts
+
+    def branch_vectors(self) -> np.ndarray:
+        """Branch vectors ``r_ij = r_j - r_i`` of the contacts, shape (N_c, d).
+
+        The source's own vectors when it gave them, else the minimum image of
+        the position difference under this box's periodicity and tilt.
+        """
+        c = self.require_contacts()
+        if c.branch is not None:
+            return c.branch
+        out = np.empty((len(c), self.dim))
+        _kernels.pair_vectors(self.positions, c.i, c.j, self.box.cell, self.box.periodic, out)
+        return out
+
+    def contact_forces(self) -> np.ndarray:
+        """Contact force vectors ``F_ij`` exerted BY j ON i, shape (N_c, d).
+
+        ``-f_n n_ij + f_t`` with ``n_ij = r_ij / |r_ij|``; zeros where the
+        source gave no contact force.
+        """
+        c = self.require_contacts()
+        out = np.zeros((len(c), self.dim))
+        if c.normal_force is not None:
+            b = self.branch_vectors()
+            norm = np.linalg.norm(b, axis=1)
+            safe = np.where(norm > 0, norm, 1.0)
+            out -= (c.normal_force / safe)[:, None] * b
+        if c.tangential_force is not None:
+            out += c.tangential_force
+        return out
