@@ -1,0 +1,92 @@
+"""Spatial stress correlations S(r) and the fluctuation susceptibility (seed 001 eq. 3)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._validation import as_float_array, check_length
+from ..errors import ValidationError
+from ._common import figure_style, new_figure
+
+__all__ = ["plot_stress_correlation"]
+
+
+def plot_stress_correlation(r, s_r, *, susceptibility=None, control=None, control_label=r"$\sigma/\sigma_0$",
+                            labels=None, size=(6.4, 2.6), dpi=100, title=None, r_unit="a"):
+    """S(r) curves and, optionally, the susceptibility against a control parameter.
+
+    Parameters
+    ----------
+    r : array_like, shape (B,)
+        Bin centres of the pair separation.
+    s_r : array_like, shape (B,) or (K, B)
+        One or K correlation curves (e.g. one per stress); NaN bins are gaps.
+    susceptibility : array_like, shape (K,), optional
+        Fluctuation susceptibility of each curve; with ``control`` it is drawn
+        in a second panel.
+    control : array_like, shape (K,), optional
+        The control parameter of each curve (stress, rate, phi).
+    control_label : str
+        Axis label of ``control``.
+    labels : sequence of str, optional
+        Legend entries of the K curves.
+    size, dpi : figure size (inches) and resolution.
+    title : str, optional
+    r_unit : str
+        Unit of r for the axis label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValidationError
+        Inconsistent shapes.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> r = np.linspace(2, 20, 30)
+    >>> fig = plot_stress_correlation(r, np.exp(-r / 5), susceptibility=[3.0], control=[10.0])
+
+    References
+    ----------
+    Seed 001 eq. (3) and figs. 5-6; SPEC.md section 4.
+    """
+    from matplotlib import colormaps
+
+    r = as_float_array(r, "r", (None,))
+    curves = np.atleast_2d(as_float_array(s_r, "s_r", finite=False))
+    if curves.ndim != 2 or curves.shape[1] != len(r):
+        raise ValidationError(f"array 's_r' has shape {curves.shape}; expected ({len(r)},) or (K, {len(r)})",
+                              name="s_r")
+    two = susceptibility is not None and control is not None
+    if two:
+        chi = as_float_array(susceptibility, "susceptibility", (None,), finite=False)
+        ctl = as_float_array(control, "control", (None,))
+        check_length("susceptibility", chi, len(ctl), "entry of 'control'")
+        fig, (a_s, a_chi) = new_figure(size, dpi, ncols=2)
+    else:
+        fig, a_s = new_figure((size[0] / 2 + 0.4, size[1]), dpi)
+    cmap = colormaps["plasma"]
+    k_max = max(len(curves) - 1, 1)
+    with figure_style():
+        for k, s in enumerate(curves):
+            lab = None if labels is None else labels[k]
+            a_s.plot(r, s, color=cmap(0.85 * k / k_max), label=lab)
+        a_s.axhline(0.0, color="0.6", lw=0.6)
+        a_s.set_xlabel(f"$r/{r_unit}$")
+        a_s.set_ylabel(r"$S(r)$")
+        if labels is not None:
+            a_s.legend(frameon=False, fontsize=6)
+        if two:
+            order = np.argsort(ctl)
+            a_chi.plot(ctl[order], chi[order], "o-", color="#1f3b99", ms=3.5)
+            a_chi.set_xscale("log")
+            a_chi.set_xlabel(control_label)
+            a_chi.set_ylabel(r"$\chi$")
+        if title:
+            fig.suptitle(title)
+        fig.subplots_adjust(left=0.12 if two else 0.2, right=0.97, bottom=0.18, top=0.9, wspace=0.32)
+    return fig
