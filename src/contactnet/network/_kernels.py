@@ -81,3 +81,145 @@ def wrapping_kernel(slot_i, slot_j, branch, label, n_slots, n_labels, cell_inv, 
                     offset[rb, c] = offset[a, c] + branch[e, c] - offset[b, c]
                 if rank[ra] == rank[rb]:
                     rank[ra] += 1
+
+
+# ----------------------------------------------------------------------
+# graph structure: CSR adjacency, connected components, triangles
+# ----------------------------------------------------------------------
+
+
+@njit
+def csr_from_pairs(n_nodes, i, j, indptr, indices):
+    """Symmetric CSR adjacency of the undirected pairs ``(i[e], j[e])``, rows sorted.
+
+    ``indptr`` (n_nodes + 1,) and ``indices`` (2 E,) are preallocated int64
+    outputs.  Rows come out with ascending column indices without any sort:
+    an unsorted CSR is built first and then transposed row by row in
+    ascending order (the matrix is symmetric, so its transpose is itself).
+    Pairs must be distinct with ``i != j``.  Time and memory O(N + E).
+    """
+    m = i.shape[0]
+    for r in range(n_nodes + 1):
+        indptr[r] = 0
+    for e in range(m):
+        indptr[i[e] + 1] += 1
+        indptr[j[e] + 1] += 1
+    for r in range(n_nodes):
+        indptr[r + 1] += indptr[r]
+    fill = np.empty(n_nodes, np.int64)
+    for r in range(n_nodes):
+        fill[r] = indptr[r]
+    unsorted = np.empty(2 * m, np.int64)
+    for e in range(m):
+        a = i[e]
+        b = j[e]
+        unsorted[fill[a]] = b
+        fill[a] += 1
+        unsorted[fill[b]] = a
+        fill[b] += 1
+    for r in range(n_nodes):
+        fill[r] = indptr[r]
+    for r in range(n_nodes):
+        for k in range(indptr[r], indptr[r + 1]):
+            c = unsorted[k]
+            indices[fill[c]] = r
+            fill[c] += 1
+
+
+@njit
+def rows_have_duplicates(indptr, indices):
+    """First row holding a repeated column index in a row-sorted CSR, or -1."""
+    n = indptr.shape[0] - 1
+    for r in range(n):
+        for k in range(indptr[r] + 1, indptr[r + 1]):
+            if indices[k] == indices[k - 1]:
+                return r
+    return -1
+
+
+@njit
+def component_labels(indptr, indices, out_labels):
+    """Connected components of an undirected CSR graph, labels in canonical order.
+
+    Breadth-first search started from each unlabelled node in increasing
+    index order, so component ``c`` is the one whose smallest node is the
+    ``c``-th smallest among the components' smallest nodes (component 0
+    holds node 0).  Isolated nodes are components of size one.
+    ``out_labels`` (N,) int64.  Returns the number of components.
+    Time O(N + E), memory O(N).
+    """
+    n = indptr.shape[0] - 1
+    for u in range(n):
+        out_labels[u] = -1
+    queue = np.empty(n, np.int64)
+    n_labels = 0
+    for s in range(n):
+        if out_labels[s] >= 0:
+            continue
+        out_labels[s] = n_labels
+        queue[0] = s
+        head = 0
+        tail = 1
+        while head < tail:
+            u = queue[head]
+            head += 1
+            for k in range(indptr[u], indptr[u + 1]):
+                v = indices[k]
+                if out_labels[v] < 0:
+                    out_labels[v] = n_labels
+                    queue[tail] = v
+                    tail += 1
+        n_labels += 1
+    return n_labels
+
+
+@njit
+def triangle_kernel(indptr, indices, out_per_node):
+    """Number of 3-cycles of a simple undirected CSR graph, and triangles per node.
+
+    Forward algorithm (Schank & Wagner 2005; Latapy 2008): rank nodes by
+    (degree, index), keep for each node only its neighbours of higher rank
+    (out-degree <= sqrt(2 E)), stamp the out-neighbours of ``u`` and, for
+    every out-neighbour ``v`` of ``u``, look up the out-neighbours ``w`` of
+    ``v`` among the stamps.  Each triangle is found exactly once, from its
+    lowest-ranked corner.  ``out_per_node`` (N,) int64 receives the number
+    of triangles through each node.  Time O(E^1.5) worst case, O(E) on
+    bounded-degree graphs such as contact networks; memory O(N + E).
+    """
+    n = indptr.shape[0] - 1
+    deg = np.empty(n, np.int64)
+    for u in range(n):
+        deg[u] = indptr[u + 1] - indptr[u]
+        out_per_node[u] = 0
+    fptr = np.zeros(n + 1, np.int64)
+    for u in range(n):
+        c = 0
+        for k in range(indptr[u], indptr[u + 1]):
+            v = indices[k]
+            if deg[v] > deg[u] or (deg[v] == deg[u] and v > u):
+                c += 1
+        fptr[u + 1] = fptr[u] + c
+    fwd = np.empty(fptr[n], np.int64)
+    for u in range(n):
+        c = fptr[u]
+        for k in range(indptr[u], indptr[u + 1]):
+            v = indices[k]
+            if deg[v] > deg[u] or (deg[v] == deg[u] and v > u):
+                fwd[c] = v
+                c += 1
+    stamp = np.zeros(n, np.int64)
+    total = 0
+    for u in range(n):
+        tag = u + 1
+        for k in range(fptr[u], fptr[u + 1]):
+            stamp[fwd[k]] = tag
+        for k in range(fptr[u], fptr[u + 1]):
+            v = fwd[k]
+            for q in range(fptr[v], fptr[v + 1]):
+                w = fwd[q]
+                if stamp[w] == tag:
+                    total += 1
+                    out_per_node[u] += 1
+                    out_per_node[v] += 1
+                    out_per_node[w] += 1
+    return total

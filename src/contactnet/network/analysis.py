@@ -1,0 +1,222 @@
+"""Everything about one snapshot's frictional contact network in one call (SPEC.md section 3)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ValidationError
+from ..snapshot import Snapshot
+from .clusters import _components, _triangles, cluster_size_distribution
+from .graph import _csr, branch_vectors_of, frictional_contacts
+from .molloy_reed import molloy_reed
+from .wrapping import cluster_wrapping
+
+__all__ = ["FrictionalNetwork", "frictional_network"]
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionalNetwork:
+    """The frictional contact network of one snapshot (result of :func:`frictional_network`).
+
+    Degree moments are averages over ALL N particles (rattlers included),
+    as in seed 001; ``z_net`` averages only over particles with Z >= 1.
+    Clusters are the connected components of the frictional graph, and an
+    isolated particle (Z = 0) is a cluster of size 1: ``cluster_sizes.sum()
+    == n_particles`` and ``largest_fraction`` is a fraction of all N.
+
+    Attributes
+    ----------
+    n_particles : int
+        N.
+    n_edges : int
+        Frictional contacts E (edges of the graph).
+    include_sliding : bool
+        Whether sliding contacts (state 1) were counted.
+    degrees : numpy.ndarray of int64, shape (N,)
+        ``Z_i``.
+    z_mean : float
+        ``<Z> = sum_i Z_i / N = 2 E / N``.
+    z2_mean : float
+        ``<Z^2> = sum_i Z_i^2 / N``.
+    z_net : float
+        Mean Z over particles with Z >= 1 (seed 002's Z_net); NaN when no
+        particle has a frictional contact.
+    rattler_fraction : float
+        Fraction of particles with no frictional contact (Z = 0), the ones
+        ``z_net`` leaves out (so ``z_mean == (1 - rattler_fraction) * z_net``).
+        Not the mechanical "fewer than d + 1 contacts" rattler criterion.
+    molloy_reed : float
+        ``<Z^2> - 2 <Z>``; positive predicts a giant component.
+    kappa : float
+        ``<Z^2> / <Z>`` (threshold 2); NaN when ``<Z> = 0``.
+    molloy_reed_s : float
+        ``s = 1 + <Z>^2 / (2 <Z> - <Z^2>)``, ``inf`` at and past the
+        threshold, 1 with no edges; never negative.
+    n_clusters : int
+        Number of connected clusters (isolated particles included).
+    cluster_of : numpy.ndarray of int64, shape (N,)
+        Cluster label of each particle, numbered by each cluster's smallest
+        particle index (particle 0 is in cluster 0).
+    cluster_sizes : numpy.ndarray of int64, shape (n_clusters,)
+        Particles per cluster, indexed by label.
+    largest_cluster : int
+        Label of the largest cluster (the lowest label among equally large ones).
+    largest_fraction : float
+        ``p`` = size of the largest cluster / N.
+    size_distribution : tuple of two numpy.ndarray of int64
+        ``(sizes, counts)``: distinct cluster sizes ascending and the number
+        of clusters of each (see :func:`cluster_size_distribution`).
+    mean_finite_cluster_size : float
+        Measured ``sum' s^2 / sum' s`` over all clusters except the largest
+        (percolation theory's mean cluster size; compare with
+        ``molloy_reed_s`` below the threshold).  NaN when there is only one
+        cluster.
+    wraps : numpy.ndarray of bool, shape (n_clusters, d)
+        Whether each cluster wraps the periodic (possibly sheared) box along
+        each axis (:func:`cluster_wrapping`).
+    largest_wraps : numpy.ndarray of bool, shape (d,)
+        ``wraps[largest_cluster]``: does the largest cluster percolate along
+        each axis.
+    n_triangles : int
+        Number of 3-cycles of the frictional graph.
+    triangles_per_particle : numpy.ndarray of int64, shape (N,)
+        Triangles through each particle.
+    triangle_fraction : float
+        Fraction of particles in at least one triangle.
+    time, strain : float or None
+        Copied from the snapshot (for time series).
+    """
+
+    n_particles: int
+    n_edges: int
+    include_sliding: bool
+    degrees: np.ndarray
+    z_mean: float
+    z2_mean: float
+    z_net: float
+    rattler_fraction: float
+    molloy_reed: float
+    kappa: float
+    molloy_reed_s: float
+    n_clusters: int
+    cluster_of: np.ndarray
+    cluster_sizes: np.ndarray
+    largest_cluster: int
+    largest_fraction: float
+    size_distribution: tuple
+    mean_finite_cluster_size: float
+    wraps: np.ndarray
+    largest_wraps: np.ndarray
+    n_triangles: int
+    triangles_per_particle: np.ndarray
+    triangle_fraction: float
+    time: float | None = None
+    strain: float | None = None
+
+    @property
+    def giant_predicted(self) -> bool:
+        """The Molloy–Reed criterion ``<Z^2> - 2<Z> > 0`` for this snapshot."""
+        return bool(self.molloy_reed > 0)
+
+    @property
+    def percolates(self) -> np.ndarray:
+        """(d,) bool: some cluster wraps the box along each axis."""
+        return self.wraps.any(axis=0)
+
+    def __repr__(self) -> str:
+        return (f"FrictionalNetwork(N={self.n_particles}, E={self.n_edges}, <Z>={self.z_mean:.4g}, "
+                f"<Z^2>={self.z2_mean:.4g}, s={self.molloy_reed_s:.4g}, p={self.largest_fraction:.4g}, "
+                f"n_clusters={self.n_clusters}, largest_wraps={self.largest_wraps.tolist()}, "
+                f"n_triangles={self.n_triangles})")
+
+
+def frictional_network(snapshot: Snapshot, include_sliding: bool = False) -> FrictionalNetwork:
+    """Degree moments, Molloy–Reed metrics, clusters, percolation and triangles of a snapshot.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        N >= 1 particles with contacts.  Branch vectors come from the
+        contacts when present, else from the minimum image in the box.
+    include_sliding : bool
+        Count sliding contacts (state 1) as edges, not only non-sliding ones
+        (state 2).  States 0 and 3 never count; contacts without a state all
+        count as non-sliding.
+
+    Returns
+    -------
+    FrictionalNetwork
+        Frozen result; see its attributes.
+
+    Raises
+    ------
+    ValidationError
+        Not a snapshot, no contacts, or no particles.
+
+    Notes
+    -----
+    O(N + E) for the graph, components, size distribution and triangles on
+    bounded-degree graphs (triangles are O(E^1.5) in the worst case), plus
+    O(E alpha(E)) for the wrapping union-find.  About 0.2-0.3 s for
+    N = 10^6 disks with 2 x 10^6 frictional contacts on one core
+    (``benchmarks/bench_network.py``).
+
+    References
+    ----------
+    Seed 001 (J. Rheol. 64, 2020, doi:10.1122/1.5131740) section III D:
+    ``<Z>``, ``<Z^2>``, Molloy–Reed criterion, ``s`` and the largest-cluster
+    fraction ``p``; M. Molloy and B. Reed, Random Struct. Algorithms 6, 161
+    (1995); seed 000 for 3-loops; SPEC.md sections 2-3 for wrapping.
+
+    Examples
+    --------
+    >>> from contactnet.generators import jittered_lattice_network
+    >>> net = frictional_network(jittered_lattice_network(10_000, 0.6, seed=3))
+    >>> round(net.z_mean, 1), net.molloy_reed > 0, net.largest_wraps.tolist()
+    (2.4, True, [True, True])
+    """
+    rows = frictional_contacts(snapshot, include_sliding)
+    n = snapshot.n_particles
+    if n == 0:
+        raise ValidationError("the snapshot has no particles", name="positions")
+    c = snapshot.contacts
+    i = np.ascontiguousarray(c.i[rows])
+    j = np.ascontiguousarray(c.j[rows])
+    adjacency, degrees = _csr(n, i, j)
+    indptr = adjacency.indptr
+    indices = adjacency.indices
+    e = len(rows)
+    z = 2.0 * e / n
+    z2 = float(np.dot(degrees, degrees)) / n
+    n_rattlers = int(np.count_nonzero(degrees == 0))
+    z_net = 2.0 * e / (n - n_rattlers) if n_rattlers < n else math.nan
+    mr = molloy_reed(z, z2)
+
+    labels, sizes = _components(indptr, indices)
+    n_clusters = len(sizes)
+    largest = int(np.argmax(sizes))
+    largest_size = int(sizes[largest])
+    if n_clusters > 1:
+        rest = np.delete(sizes, largest).astype(np.float64)
+        mean_finite = float(np.dot(rest, rest) / rest.sum())
+    else:
+        mean_finite = math.nan
+
+    wraps = np.zeros((n_clusters, snapshot.dim), dtype=bool)
+    if e:
+        wraps = cluster_wrapping(n, i, j, branch_vectors_of(snapshot, rows), labels[i], n_clusters, snapshot.box)
+
+    n_triangles, per_particle = _triangles(indptr, indices)
+    return FrictionalNetwork(
+        n_particles=n, n_edges=e, include_sliding=bool(include_sliding), degrees=degrees,
+        z_mean=z, z2_mean=z2, z_net=z_net, rattler_fraction=n_rattlers / n,
+        molloy_reed=mr.criterion, kappa=mr.kappa, molloy_reed_s=mr.s,
+        n_clusters=n_clusters, cluster_of=labels, cluster_sizes=sizes, largest_cluster=largest,
+        largest_fraction=largest_size / n, size_distribution=cluster_size_distribution(sizes),
+        mean_finite_cluster_size=mean_finite, wraps=wraps, largest_wraps=wraps[largest].copy(),
+        n_triangles=n_triangles, triangles_per_particle=per_particle,
+        triangle_fraction=float(np.count_nonzero(per_particle)) / n,
+        time=snapshot.time, strain=snapshot.strain)

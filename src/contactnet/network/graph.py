@@ -1,0 +1,284 @@
+"""The frictional contact graph of a snapshot: CSR adjacency, degrees, networkx export (SPEC.md section 3)."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import scipy.sparse as sp
+
+from .. import _kernels as _core_kernels
+from .._validation import as_index_array, check_length
+from ..errors import ValidationError, require
+from ..snapshot import NON_SLIDING, SLIDING, Snapshot
+from . import _kernels
+
+__all__ = ["FrictionalGraph", "frictional_graph", "frictional_contacts", "adjacency_from_pairs", "to_networkx"]
+
+
+class FrictionalGraph(NamedTuple):
+    """The frictional contact graph: ``adjacency, degrees = frictional_graph(snapshot)``.
+
+    Attributes
+    ----------
+    adjacency : scipy.sparse.csr_matrix, shape (N, N)
+        Symmetric 0/1 (float64) adjacency ``A_ij``, sorted column indices.
+    degrees : numpy.ndarray of int64, shape (N,)
+        ``Z_i = sum_j A_ij``.
+    """
+
+    adjacency: sp.csr_matrix
+    degrees: np.ndarray
+
+
+def _check_snapshot(snapshot) -> Snapshot:
+    if not isinstance(snapshot, Snapshot):
+        raise ValidationError(f"expected a contactnet.Snapshot (got {type(snapshot).__name__})", name="snapshot")
+    snapshot.require_contacts()
+    return snapshot
+
+
+def frictional_contacts(snapshot: Snapshot, include_sliding: bool = False) -> np.ndarray:
+    """Rows of ``snapshot.contacts`` that are edges of the frictional contact graph.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        With contacts.
+    include_sliding : bool
+        Also count sliding contacts (state 1).
+
+    Returns
+    -------
+    numpy.ndarray of int64, shape (E,)
+        Ascending contact indices: state 2 (non-sliding), plus state 1 when
+        ``include_sliding``.  Lubricated (0) and frictionless (3) pairs never
+        count.  When the contacts carry no state, every contact counts as
+        non-sliding (the ``mu -> inf`` convention of SPEC.md section 2), so
+        all of them are returned whatever ``include_sliding`` says.
+
+    Raises
+    ------
+    ValidationError
+        Not a snapshot, or a snapshot without contacts.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from contactnet import Box, Contacts, Snapshot
+    >>> c = Contacts([0, 1, 2], [1, 2, 0], state=[2, 1, 3])
+    >>> s = Snapshot(np.zeros((3, 2)), np.ones(3), Box([10.0, 10.0]), contacts=c)
+    >>> frictional_contacts(s).tolist(), frictional_contacts(s, include_sliding=True).tolist()
+    ([0], [0, 1])
+    """
+    c = _check_snapshot(snapshot).contacts
+    if c.state is None:
+        return np.arange(len(c), dtype=np.int64)
+    keep = c.state == NON_SLIDING
+    if include_sliding:
+        keep |= c.state == SLIDING
+    return np.flatnonzero(keep).astype(np.int64)
+
+
+def _csr(n_nodes: int, i: np.ndarray, j: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray]:
+    indptr = np.empty(n_nodes + 1, np.int64)
+    indices = np.empty(2 * len(i), np.int64)
+    _kernels.csr_from_pairs(n_nodes, i, j, indptr, indices)
+    adjacency = sp.csr_matrix((np.ones(len(indices)), indices, indptr), shape=(n_nodes, n_nodes))
+    adjacency.has_sorted_indices = True
+    return adjacency, np.diff(indptr)
+
+
+def adjacency_from_pairs(n_nodes: int, i, j) -> FrictionalGraph:
+    """Symmetric CSR adjacency and degrees of an undirected simple graph given by its edges.
+
+    Parameters
+    ----------
+    n_nodes : int
+        Number of nodes N.
+    i, j : array_like of int, shape (E,)
+        Edge endpoints, ``0 <= i, j < N``, ``i != j``, each unordered pair once.
+
+    Returns
+    -------
+    FrictionalGraph
+        ``(adjacency, degrees)``: (N, N) CSR with sorted indices and unit
+        entries, and the (N,) int64 degrees.
+
+    Raises
+    ------
+    ValidationError
+        Indices out of range, mismatched lengths, a self-loop or a repeated pair.
+
+    Notes
+    -----
+    Built by a counting pass and a row-ordered transpose, O(N + E) time and
+    memory, no sorting.
+
+    Examples
+    --------
+    >>> A, Z = adjacency_from_pairs(4, [0, 1, 2], [1, 2, 0])
+    >>> Z.tolist(), A.indices.tolist()
+    ([2, 2, 2, 0], [1, 2, 0, 2, 0, 1])
+    """
+    n_nodes = int(n_nodes)
+    if n_nodes < 0:
+        raise ValidationError(f"'n_nodes' must be >= 0 (got {n_nodes})", name="n_nodes")
+    i = as_index_array(i, "i", n_nodes)
+    j = as_index_array(j, "j", n_nodes)
+    check_length("j", j, len(i), "entry of 'i'")
+    loops = i == j
+    if loops.any():
+        e = int(np.argmax(loops))
+        raise ValidationError(f"edge {e} joins node {i[e]} to itself; the graph must have no self-loops",
+                              name="i", index=e)
+    graph = FrictionalGraph(*_csr(n_nodes, i, j))
+    row = _kernels.rows_have_duplicates(graph.adjacency.indptr, graph.adjacency.indices)
+    if row >= 0:
+        raise ValidationError(f"node {row} has a repeated edge; each unordered pair may appear once", name="i")
+    return graph
+
+
+def frictional_graph(snapshot: Snapshot, include_sliding: bool = False) -> FrictionalGraph:
+    """The frictional contact network of a snapshot as a sparse adjacency matrix (seed 001 section III D).
+
+    Nodes are particles, edges the frictional contacts: ``A_ij = 1`` when i
+    and j share a non-sliding contact (state 2), or, with
+    ``include_sliding``, a sliding one (state 1).  Lubricated (state 0) and
+    frictionless (state 3) pairs are never edges.  Contacts without a state
+    all count as non-sliding (``mu -> inf``).
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        N particles with contacts.
+    include_sliding : bool
+        Count sliding frictional contacts too.
+
+    Returns
+    -------
+    FrictionalGraph
+        ``(adjacency, degrees)``: symmetric (N, N) ``scipy.sparse.csr_matrix``
+        with unit entries and sorted indices, and ``Z_i`` as (N,) int64.
+
+    Raises
+    ------
+    ValidationError
+        Not a snapshot, or no contact list (call
+        :func:`contactnet.find_contacts` first).
+
+    Notes
+    -----
+    O(N + N_c) time and memory (one counting pass and a row-ordered
+    transpose, see :func:`adjacency_from_pairs`).
+
+    References
+    ----------
+    Seed 001: J. Rheol. 64 (2020), doi:10.1122/1.5131740, section III D
+    (``A_ij``, ``Z_i = sum_j A_ij``).
+
+    Examples
+    --------
+    >>> from contactnet.generators import jittered_lattice_network
+    >>> snap = jittered_lattice_network(400, 0.5, seed=1)
+    >>> A, Z = frictional_graph(snap)
+    >>> A.shape, int(Z.sum()) == A.nnz
+    ((400, 400), True)
+    """
+    rows = frictional_contacts(snapshot, include_sliding)
+    c = snapshot.contacts
+    return FrictionalGraph(*_csr(snapshot.n_particles, c.i[rows], c.j[rows]))
+
+
+def branch_vectors_of(snapshot: Snapshot, rows: np.ndarray) -> np.ndarray:
+    """Branch vectors (E, d) of the given contact rows (the source's, else minimum image)."""
+    c = snapshot.contacts
+    if c.branch is not None:
+        return np.ascontiguousarray(c.branch[rows])
+    out = np.empty((len(rows), snapshot.dim))
+    box = snapshot.box
+    _core_kernels.pair_vectors(snapshot.positions, c.i[rows], c.j[rows], box.cell, box.periodic, out)
+    return out
+
+
+def to_networkx(snapshot: Snapshot, include_sliding: bool = False, all_contacts: bool = False):
+    """The contact network as a :class:`networkx.Graph` with particle and contact attributes.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        N particles with contacts.
+    include_sliding : bool
+        Include sliding contacts (state 1) among the frictional edges.
+    all_contacts : bool
+        Include every pair of the contact list, whatever its state
+        (lubricated and frictionless pairs too); ``include_sliding`` is then
+        irrelevant.
+
+    Returns
+    -------
+    networkx.Graph
+        Nodes ``0 .. N-1`` (all particles, isolated ones too) with
+        attributes ``radius`` (float), ``position`` (tuple of d floats) and,
+        when the snapshot has them, ``species`` (int) and ``id`` (source id).
+        Edges with attributes ``contact`` (row in ``snapshot.contacts``),
+        ``branch`` (tuple, ``r_j - r_i`` for the stored ``(i, j)`` order) and,
+        when the source gives them, ``state`` (int 0..3), ``normal_force``
+        (float, positive repulsive) and ``tangential_force`` (tuple, BY j ON i
+        for the contact's own ``(i, j)`` order, see ``contact_i``).
+        ``contact_i`` is the particle the stored vectors refer to as ``i``:
+        networkx does not keep edge direction.
+
+    Raises
+    ------
+    ValidationError
+        Not a snapshot, or no contacts.
+
+    Notes
+    -----
+    O(N + N_c) but with networkx's per-object overhead (about a second per
+    10^5 edges); use :func:`frictional_graph` for large snapshots.
+
+    Examples
+    --------
+    >>> from contactnet.generators import jittered_lattice_network
+    >>> g = to_networkx(jittered_lattice_network(100, 0.5, seed=2))
+    >>> g.number_of_nodes()
+    100
+    """
+    nx = require("networkx", "contactnet.network.to_networkx")
+    rows = np.arange(len(_check_snapshot(snapshot).contacts), dtype=np.int64) if all_contacts \
+        else frictional_contacts(snapshot, include_sliding)
+    c = snapshot.contacts
+    g = nx.Graph()
+    n = snapshot.n_particles
+    pos = [tuple(p) for p in snapshot.positions.tolist()]
+    radii = snapshot.radii.tolist()
+    species = None if snapshot.species is None else snapshot.species.tolist()
+    ids = None if snapshot.ids is None else snapshot.ids.tolist()
+    nodes = []
+    for k in range(n):
+        attrs = {"radius": radii[k], "position": pos[k]}
+        if species is not None:
+            attrs["species"] = species[k]
+        if ids is not None:
+            attrs["id"] = ids[k]
+        nodes.append((k, attrs))
+    g.add_nodes_from(nodes)
+    columns = {"branch": [tuple(b) for b in branch_vectors_of(snapshot, rows).tolist()]}
+    if c.state is not None:
+        columns["state"] = c.state[rows].tolist()
+    if c.normal_force is not None:
+        columns["normal_force"] = c.normal_force[rows].tolist()
+    if c.tangential_force is not None:
+        columns["tangential_force"] = [tuple(f) for f in c.tangential_force[rows].tolist()]
+    ii = c.i[rows].tolist()
+    jj = c.j[rows].tolist()
+    edges = []
+    for e, row in enumerate(rows.tolist()):
+        attrs = {"contact": row, "contact_i": ii[e]}
+        for key, values in columns.items():
+            attrs[key] = values[e]
+        edges.append((ii[e], jj[e], attrs))
+    g.add_edges_from(edges)
+    return g
