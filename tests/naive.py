@@ -82,6 +82,58 @@ def coulomb_state(fn, ft, mu, eps):
 # ======================================================================
 
 
+def adjacency_dense(n_nodes, i, j):
+    """Dense symmetric 0/1 adjacency matrix, one entry per edge and direction."""
+    a = np.zeros((n_nodes, n_nodes), dtype=np.int64)
+    for p, q in zip(i, j):
+        a[p, q] = 1
+        a[q, p] = 1
+    return a
+
+
+def components_canonical(n_nodes, i, j):
+    """Connected components by repeated flood fill with Python sets.
+
+    Labels are assigned by scanning nodes 0, 1, 2, ...: the first node not
+    yet in a component starts the next label.  Returns (labels, sizes).
+    """
+    neighbours = [set() for _ in range(n_nodes)]
+    for p, q in zip(i, j):
+        neighbours[int(p)].add(int(q))
+        neighbours[int(q)].add(int(p))
+    labels = [-1] * n_nodes
+    sizes = []
+    for start in range(n_nodes):
+        if labels[start] >= 0:
+            continue
+        members = {start}
+        frontier = [start]
+        while frontier:
+            nxt = []
+            for a in frontier:
+                for b in neighbours[a]:
+                    if b not in members:
+                        members.add(b)
+                        nxt.append(b)
+            frontier = nxt
+        for m in members:
+            labels[m] = len(sizes)
+        sizes.append(len(members))
+    return np.array(labels, dtype=np.int64), np.array(sizes, dtype=np.int64)
+
+
+def triangles_bruteforce(n_nodes, i, j):
+    """Every triple a < b < c checked for three edges. Returns (count, per-node counts)."""
+    edges = {(min(int(p), int(q)), max(int(p), int(q))) for p, q in zip(i, j)}
+    per_node = np.zeros(n_nodes, dtype=np.int64)
+    count = 0
+    for a, b, c in itertools.combinations(range(n_nodes), 3):
+        if (a, b) in edges and (b, c) in edges and (a, c) in edges:
+            count += 1
+            per_node[[a, b, c]] += 1
+    return count, per_node
+
+
 def cluster_wrapping_bfs(n_nodes, i, j, branch, labels, n_labels, cell, periodic):
     """Wrapping per cluster and axis by breadth-first search with unwrapped positions.
 
