@@ -1,0 +1,97 @@
+"""Shared helpers of :mod:`contactnet.fabric`: contact selection, species pairs, cell grids."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ValidationError
+from ..snapshot import Snapshot
+
+TOUCHING_STATES = (1, 2, 3)
+
+
+def check_snapshot(snapshot, what: str) -> Snapshot:
+    if not isinstance(snapshot, Snapshot):
+        raise ValidationError(f"{what} needs a contactnet.Snapshot (got {type(snapshot).__name__})",
+                              name="snapshot")
+    return snapshot
+
+
+def touching_mask(contacts) -> np.ndarray:
+    """Contacts in states 1, 2, 3 (touching); every contact when the state is unknown."""
+    if contacts.state is None:
+        return np.ones(len(contacts), dtype=bool)
+    return np.isin(contacts.state, TOUCHING_STATES)
+
+
+def species_labels(snapshot: Snapshot):
+    """Dense species codes (N,) int64 and names per code.
+
+    Species are ordered by mean radius.  With two species the pair classes are
+    named ``"SS"``, ``"SL"``, ``"LL"`` (small, large); otherwise species keep
+    their labels and pairs are named ``"a-b"``.  Without species every
+    particle has code 0.
+    """
+    n = snapshot.n_particles
+    if snapshot.species is None:
+        return np.zeros(n, np.int64), ["all"]
+    labels, codes = np.unique(snapshot.species, return_inverse=True)
+    means = np.array([snapshot.radii[codes == k].mean() for k in range(len(labels))])
+    rank = np.argsort(means, kind="stable")
+    remap = np.empty(len(labels), np.int64)
+    remap[rank] = np.arange(len(labels))
+    codes = remap[codes].astype(np.int64)
+    names = [str(labels[r]) for r in rank]
+    if len(labels) == 2:
+        names = ["S", "L"]
+    return np.ascontiguousarray(codes), names
+
+
+def pair_names(names):
+    """Unordered species pairs ``(a, b)`` with ``a <= b`` and their names."""
+    out = []
+    for a in range(len(names)):
+        for b in range(a, len(names)):
+            if names == ["S", "L"]:
+                name = names[a] + names[b]
+            elif names == ["all"]:
+                name = "all"
+            else:
+                name = f"{names[a]}-{names[b]}"
+            out.append((a, b, name))
+    return out
+
+
+def pair_class(codes_i, codes_j, n_species):
+    """Index of the unordered pair class of each contact (row-major over a <= b)."""
+    lo = np.minimum(codes_i, codes_j)
+    hi = np.maximum(codes_i, codes_j)
+    # index of (lo, hi) in the list of pairs a <= b
+    return (lo * n_species - lo * (lo - 1) // 2 + (hi - lo)).astype(np.int64)
+
+
+def cell_grid(box, cutoff: float):
+    """Cell counts per axis so every cell is at least ``cutoff`` wide, and wrapped fractional coordinates."""
+    spacings = box.plane_spacings()
+    n_cells = np.maximum(np.floor(spacings / cutoff), 1).astype(np.int64)
+    while np.prod(n_cells.astype(np.float64)) > 4e7:
+        n_cells = np.maximum(n_cells // 2, 1)
+    return n_cells
+
+
+def fractional_wrapped(box, positions):
+    frac = box.fractional(positions)
+    per = box.periodic
+    frac[:, per] -= np.floor(frac[:, per])
+    return np.ascontiguousarray(frac)
+
+
+def check_cutoff(box, cutoff: float, name: str) -> None:
+    """Refuse a pair cut-off beyond half a periodic plane spacing (minimum image not unique)."""
+    spacing = box.plane_spacings()
+    too_big = box.periodic & (cutoff > 0.5 * spacing * (1 + 1e-12))
+    if too_big.any():
+        a = int(np.argmax(too_big))
+        raise ValidationError(
+            f"'{name}' = {cutoff:g} exceeds half the box width {0.5 * spacing[a]:g} along axis {a}; the minimum "
+            "image is not unique beyond it (use a smaller value)", name=name)

@@ -1,0 +1,530 @@
+"""numba kernels of :mod:`contactnet.fabric` (fabric, pair statistics, bond order, stress).
+
+Kernels take arrays only (``float64`` values, ``int64`` indices, preallocated
+outputs) and do no validation; the public wrappers in the sibling modules do.
+Slow reference versions live in the "fabric and stress" section of
+``tests/naive.py``.
+
+Pair loops share one cell structure (:func:`cell_table`): particles sorted
+by cell in fractional coordinates, and for every cell the flat indices of its
+distinct neighbour cells (``-1`` where a non-periodic wall cuts the stencil).
+Each unordered pair ``p < q`` is visited once; pair vectors go through the
+box's minimum-image rule (:func:`contactnet._kernels.wrap_vector`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._kernels import _neighbour_offsets, cell_assign, wrap_vector
+from .._numba import njit
+
+TWO_PI = 2.0 * np.pi
+
+
+# ----------------------------------------------------------------------
+# contact fabric and stress
+# ----------------------------------------------------------------------
+@njit
+def fabric_sum(branch, weight, use, out):
+    """``out = sum_c w_c n_c (x) n_c`` over contacts with ``use[c]``; returns ``sum_c w_c``.
+
+    ``n_c = branch[c] / |branch[c]|``; zero-length branches are skipped.
+    ``out`` (d, d) is overwritten.
+    """
+    n, d = branch.shape
+    for a in range(d):
+        for b in range(d):
+            out[a, b] = 0.0
+    total = 0.0
+    for c in range(n):
+        if not use[c]:
+            continue
+        r2 = 0.0
+        for a in range(d):
+            r2 += branch[c, a] * branch[c, a]
+        if r2 == 0.0:
+            continue
+        w = weight[c] / r2
+        total += weight[c]
+        for a in range(d):
+            for b in range(d):
+                out[a, b] += w * branch[c, a] * branch[c, b]
+    return total
+
+
+@njit
+def pair_moment(branch, force, out):
+    """``out += sum_c branch[c] (x) force[c]`` (d, d): the virial of pair forces."""
+    n, d = branch.shape
+    for c in range(n):
+        for a in range(d):
+            for b in range(d):
+                out[a, b] += branch[c, a] * force[c, b]
+
+
+@njit
+def particle_moments(i, j, branch, force, out):
+    """Per-particle stresslets: ``out[i] += r_ij (x) F_ij / 2`` and the same for ``j``.
+
+    The reverse pair has ``r_ji = -r_ij`` and ``F_ji = -F_ij`` (Newton's third
+    law), so both particles receive the same half moment and
+    ``sum_i out[i] = sum_c r_ij (x) F_ij``.  ``out`` (N, d, d) is accumulated.
+    """
+    n, d = branch.shape
+    for c in range(n):
+        p = i[c]
+        q = j[c]
+        for a in range(d):
+            for b in range(d):
+                h = 0.5 * branch[c, a] * force[c, b]
+                out[p, a, b] += h
+                out[q, a, b] += h
+
+
+@njit
+def angular_histogram(branch, pair_class, use, n_bins, out):
+    """Histogram of contact directions in the flow-gradient (x, y) plane.
+
+    ``theta = atan2(r_y, r_x)`` in ``[0, 2 pi)``, counter-clockwise from x;
+    each contact is counted at ``theta`` and ``theta + pi`` (both orders of the
+    pair).  ``out[pair_class[c], bin] += 1``; ``out`` (n_classes, n_bins) is
+    accumulated.
+    """
+    n = branch.shape[0]
+    width = TWO_PI / n_bins
+    for c in range(n):
+        if not use[c]:
+            continue
+        bx = branch[c, 0]
+        by = branch[c, 1]
+        if bx == 0.0 and by == 0.0:
+            continue
+        theta = np.arctan2(by, bx)
+        if theta < 0.0:
+            theta += TWO_PI
+        k = np.int64(theta / width)
+        if k >= n_bins:
+            k = n_bins - 1
+        k2 = (k + n_bins // 2) % n_bins if n_bins % 2 == 0 else np.int64(((theta + np.pi) % TWO_PI) / width)
+        if k2 >= n_bins:
+            k2 = n_bins - 1
+        out[pair_class[c], k] += 1.0
+        out[pair_class[c], k2] += 1.0
+
+
+# ----------------------------------------------------------------------
+# cell structure shared by the pair loops
+# ----------------------------------------------------------------------
+@njit
+def cell_table(frac, n_cells, periodic):
+    """Sort particles by cell and tabulate each cell's neighbour cells.
+
+    Returns ``(cell_of, head, order, table)``: particle ``order[head[c]:head[c+1]]``
+    lie in cell ``c``; ``table[c]`` lists the flat indices of the distinct
+    cells within one cell of ``c`` (``-1`` beyond a non-periodic wall).
+    """
+    n, d = frac.shape
+    cell_of = cell_assign(frac, n_cells, periodic)
+    n_total = 1
+    for a in range(d):
+        n_total *= n_cells[a]
+    head = np.zeros(n_total + 1, np.int64)
+    for p in range(n):
+        head[cell_of[p] + 1] += 1
+    for c in range(n_total):
+        head[c + 1] += head[c]
+    order = np.empty(n, np.int64)
+    fill = head[:-1].copy()
+    for p in range(n):
+        c = cell_of[p]
+        order[fill[c]] = p
+        fill[c] += 1
+    offsets = _neighbour_offsets(n_cells, periodic, d)
+    n_off = offsets.shape[0]
+    table = np.empty((n_total, n_off), np.int64)
+    coord = np.empty(d, np.int64)
+    for c in range(n_total):
+        rem = c
+        for a in range(d):
+            coord[a] = rem % n_cells[a]
+            rem //= n_cells[a]
+        for m in range(n_off):
+            flat = 0
+            ok = True
+            for a in range(d - 1, -1, -1):
+                v = coord[a] + offsets[m, a]
+                if v < 0 or v >= n_cells[a]:
+                    if periodic[a]:
+                        v = v % n_cells[a]
+                    else:
+                        ok = False
+                        break
+                flat = flat * n_cells[a] + v
+            table[c, m] = flat if ok else -1
+    return cell_of, head, order, table
+
+
+@njit
+def center_pairs(positions, frac, cell, periodic, n_cells, rcut, capacity):
+    """Pairs ``p < q`` with centre distance ``|r_pq| < rcut``.
+
+    Returns ``(i, j, branch, count)``; when ``count > capacity`` the output is
+    incomplete and the caller retries with ``capacity = count``.
+    """
+    n, d = positions.shape
+    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    n_off = table.shape[1]
+    out_i = np.empty(capacity, np.int64)
+    out_j = np.empty(capacity, np.int64)
+    out_b = np.empty((capacity, d), np.float64)
+    dr = np.empty(d)
+    rc2 = rcut * rcut
+    count = 0
+    for p in range(n):
+        c = cell_of[p]
+        for m in range(n_off):
+            nc = table[c, m]
+            if nc < 0:
+                continue
+            for s in range(head[nc], head[nc + 1]):
+                q = order[s]
+                if q <= p:
+                    continue
+                for a in range(d):
+                    dr[a] = positions[q, a] - positions[p, a]
+                wrap_vector(dr, cell, periodic)
+                r2 = 0.0
+                for a in range(d):
+                    r2 += dr[a] * dr[a]
+                if r2 < rc2:
+                    if count < capacity:
+                        out_i[count] = p
+                        out_j[count] = q
+                        for a in range(d):
+                            out_b[count, a] = dr[a]
+                    count += 1
+    return out_i, out_j, out_b, count
+
+
+@njit
+def pair_histogram(positions, frac, cell, periodic, n_cells, species, r_max, n_r, n_theta, out):
+    """Ordered-pair counts by species, distance and in-plane angle.
+
+    For each unordered pair ``p < q`` with ``|r_pq| < r_max``:
+    ``out[s_p, s_q, k_r, k(theta_pq)] += 1`` and
+    ``out[s_q, s_p, k_r, k(theta_pq + pi)] += 1``, with
+    ``theta = atan2(r_y, r_x)`` in ``[0, 2 pi)``.  ``out`` (S, S, n_r, n_theta)
+    is accumulated.
+    """
+    n, d = positions.shape
+    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    n_off = table.shape[1]
+    dr = np.empty(d)
+    rm2 = r_max * r_max
+    dr_bin = r_max / n_r
+    dth = TWO_PI / n_theta
+    for p in range(n):
+        c = cell_of[p]
+        sp = species[p]
+        for m in range(n_off):
+            nc = table[c, m]
+            if nc < 0:
+                continue
+            for s in range(head[nc], head[nc + 1]):
+                q = order[s]
+                if q <= p:
+                    continue
+                for a in range(d):
+                    dr[a] = positions[q, a] - positions[p, a]
+                wrap_vector(dr, cell, periodic)
+                r2 = 0.0
+                for a in range(d):
+                    r2 += dr[a] * dr[a]
+                if r2 >= rm2:
+                    continue
+                kr = np.int64(np.sqrt(r2) / dr_bin)
+                if kr >= n_r:
+                    kr = n_r - 1
+                sq = species[q]
+                if n_theta == 1:
+                    out[sp, sq, kr, 0] += 1.0
+                    out[sq, sp, kr, 0] += 1.0
+                    continue
+                theta = np.arctan2(dr[1], dr[0])
+                if theta < 0.0:
+                    theta += TWO_PI
+                k1 = np.int64(theta / dth)
+                if k1 >= n_theta:
+                    k1 = n_theta - 1
+                t2 = theta + np.pi
+                if t2 >= TWO_PI:
+                    t2 -= TWO_PI
+                k2 = np.int64(t2 / dth)
+                if k2 >= n_theta:
+                    k2 = n_theta - 1
+                out[sp, sq, kr, k1] += 1.0
+                out[sq, sp, kr, k2] += 1.0
+
+
+@njit
+def pair_product_sums(positions, frac, cell, periodic, n_cells, fluct, mean, r_max, n_r, n_theta,
+                      num, den, cnt):
+    """Pair sums for the stress correlation of seed 001 eq 3, one frame.
+
+    For each unordered pair with ``|r_pq| < r_max``, at its distance bin and at
+    both in-plane directions ``theta_pq`` and ``theta_pq + pi``:
+    ``num += fluct_p fluct_q``, ``den += mean_p mean_q``, ``cnt += 1``.
+    ``num``, ``den``, ``cnt`` (n_r, n_theta) are accumulated.
+    """
+    n, d = positions.shape
+    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    n_off = table.shape[1]
+    dr = np.empty(d)
+    rm2 = r_max * r_max
+    dr_bin = r_max / n_r
+    dth = TWO_PI / n_theta
+    for p in range(n):
+        c = cell_of[p]
+        fp = fluct[p]
+        mp = mean[p]
+        for m in range(n_off):
+            nc = table[c, m]
+            if nc < 0:
+                continue
+            for s in range(head[nc], head[nc + 1]):
+                q = order[s]
+                if q <= p:
+                    continue
+                for a in range(d):
+                    dr[a] = positions[q, a] - positions[p, a]
+                wrap_vector(dr, cell, periodic)
+                r2 = 0.0
+                for a in range(d):
+                    r2 += dr[a] * dr[a]
+                if r2 >= rm2:
+                    continue
+                kr = np.int64(np.sqrt(r2) / dr_bin)
+                if kr >= n_r:
+                    kr = n_r - 1
+                ff = fp * fluct[q]
+                mm = mp * mean[q]
+                if n_theta == 1:
+                    num[kr, 0] += 2.0 * ff
+                    den[kr, 0] += 2.0 * mm
+                    cnt[kr, 0] += 2.0
+                    continue
+                theta = np.arctan2(dr[1], dr[0])
+                if theta < 0.0:
+                    theta += TWO_PI
+                k1 = np.int64(theta / dth)
+                if k1 >= n_theta:
+                    k1 = n_theta - 1
+                t2 = theta + np.pi
+                if t2 >= TWO_PI:
+                    t2 -= TWO_PI
+                k2 = np.int64(t2 / dth)
+                if k2 >= n_theta:
+                    k2 = n_theta - 1
+                num[kr, k1] += ff
+                num[kr, k2] += ff
+                den[kr, k1] += mm
+                den[kr, k2] += mm
+                cnt[kr, k1] += 1.0
+                cnt[kr, k2] += 1.0
+
+
+@njit
+def layer_pair_sums(positions, frac, cell, periodic, n_cells, values, band, x_max, n_x, num, cnt):
+    """Pair sums along the flow axis for pairs in the same layer.
+
+    For each unordered pair with ``|dy| < band`` (and ``|dz| < band`` in 3D)
+    and ``|dx| < x_max``: ``num[k(|dx|)] += values_p values_q``,
+    ``cnt[k] += 1``.  ``n_cells`` must be 1 along x so that every ``dx`` is
+    seen.  ``num``, ``cnt`` (n_x,) are accumulated.
+    """
+    n, d = positions.shape
+    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    n_off = table.shape[1]
+    dr = np.empty(d)
+    width = x_max / n_x
+    for p in range(n):
+        c = cell_of[p]
+        vp = values[p]
+        for m in range(n_off):
+            nc = table[c, m]
+            if nc < 0:
+                continue
+            for s in range(head[nc], head[nc + 1]):
+                q = order[s]
+                if q <= p:
+                    continue
+                for a in range(d):
+                    dr[a] = positions[q, a] - positions[p, a]
+                wrap_vector(dr, cell, periodic)
+                ok = True
+                for a in range(1, d):
+                    if abs(dr[a]) >= band:
+                        ok = False
+                if not ok:
+                    continue
+                ax = abs(dr[0])
+                if ax >= x_max:
+                    continue
+                k = np.int64(ax / width)
+                if k >= n_x:
+                    k = n_x - 1
+                num[k] += vp * values[q]
+                cnt[k] += 1.0
+
+
+# ----------------------------------------------------------------------
+# bond-orientational order
+# ----------------------------------------------------------------------
+@njit
+def _legendre_normalised(l, x, out):
+    """Fully normalised associated Legendre functions ``P~_l^m(x)``, m = 0..l.
+
+    ``Y_lm(theta, phi) = P~_l^m(cos theta) e^{i m phi}`` with the
+    Condon–Shortley phase.  Stable recurrences: the diagonal
+    ``P~_m^m = -sqrt((2m+1)/(2m)) sqrt(1-x^2) P~_{m-1}^{m-1}``, then upward in
+    degree ``P~_k^m = a_km (x P~_{k-1}^m - P~_{k-2}^m / a_{k-1,m})`` with
+    ``a_km = sqrt((4k^2-1)/(k^2-m^2))``.
+    """
+    s = np.sqrt(max(0.0, 1.0 - x * x))
+    pmm = np.sqrt(1.0 / (4.0 * np.pi))
+    for m in range(l + 1):
+        if m > 0:
+            pmm = -np.sqrt((2.0 * m + 1.0) / (2.0 * m)) * s * pmm
+        if m == l:
+            out[m] = pmm
+            break
+        # degree m+1
+        a1 = np.sqrt(2.0 * m + 3.0)
+        p_prev = pmm
+        p_cur = a1 * x * pmm
+        a_prev = a1
+        for k in range(m + 2, l + 1):
+            ak = np.sqrt((4.0 * k * k - 1.0) / (k * k - m * m))
+            p_next = ak * (x * p_cur - p_prev / a_prev)
+            p_prev = p_cur
+            p_cur = p_next
+            a_prev = ak
+        out[m] = p_cur
+
+
+@njit
+def qlm_sums(indptr, bvec, l, out_re, out_im):
+    """``q_lm(i) = (1/N_b(i)) sum_j Y_lm(r_ij)`` for m = 0..l (seed 003 eq 12).
+
+    ``bvec[indptr[i]:indptr[i+1]]`` (M, 3) are the bond vectors from particle
+    i to its neighbours.  ``out_re``, ``out_im`` (N, l+1) are overwritten;
+    particles without neighbours get zeros.  Negative m follow from
+    ``q_l,-m = (-1)^m conj(q_lm)``.
+    """
+    n = indptr.shape[0] - 1
+    plm = np.empty(l + 1)
+    for i in range(n):
+        for m in range(l + 1):
+            out_re[i, m] = 0.0
+            out_im[i, m] = 0.0
+        start = indptr[i]
+        stop = indptr[i + 1]
+        if stop == start:
+            continue
+        for k in range(start, stop):
+            x = bvec[k, 0]
+            y = bvec[k, 1]
+            z = bvec[k, 2]
+            r = np.sqrt(x * x + y * y + z * z)
+            rho = np.sqrt(x * x + y * y)
+            _legendre_normalised(l, z / r, plm)
+            if rho > 0.0:
+                c1 = x / rho
+                s1 = y / rho
+            else:
+                c1 = 1.0
+                s1 = 0.0
+            cm = 1.0
+            sm = 0.0
+            for m in range(l + 1):
+                out_re[i, m] += plm[m] * cm
+                out_im[i, m] += plm[m] * sm
+                # e^{i(m+1)phi} = e^{imphi} e^{iphi}
+                cn = cm * c1 - sm * s1
+                sm = sm * c1 + cm * s1
+                cm = cn
+        inv = 1.0 / (stop - start)
+        for m in range(l + 1):
+            out_re[i, m] *= inv
+            out_im[i, m] *= inv
+
+
+@njit
+def qlm_norms(q_re, q_im, out):
+    """``out[i] = sum_{m=-l}^{l} |q_lm(i)|^2`` from the m >= 0 half."""
+    n, lp1 = q_re.shape
+    for i in range(n):
+        s = q_re[i, 0] * q_re[i, 0] + q_im[i, 0] * q_im[i, 0]
+        for m in range(1, lp1):
+            s += 2.0 * (q_re[i, m] * q_re[i, m] + q_im[i, m] * q_im[i, m])
+        out[i] = s
+
+
+@njit
+def eslami_local(indptr, indices, q_re, q_im, norms, out):
+    """Seed 003 eq 13: ``q~_l(i) = (1/N_b) sum_j sum_m q^_lm(i) conj(q^_lm(j))``.
+
+    ``q^_lm = q_lm / sqrt(norms)`` (eq 14).  The sum over m is real:
+    ``q^_l0(i) q^_l0(j) + 2 Re sum_{m>0} q^_lm(i) conj(q^_lm(j))``.
+    Particles without neighbours (or with ``norms == 0``) get NaN.
+    """
+    n, lp1 = q_re.shape
+    for i in range(n):
+        start = indptr[i]
+        stop = indptr[i + 1]
+        if stop == start or norms[i] == 0.0:
+            out[i] = np.nan
+            continue
+        acc = 0.0
+        for k in range(start, stop):
+            j = indices[k]
+            if norms[j] == 0.0:
+                continue
+            dot = q_re[i, 0] * q_re[j, 0] + q_im[i, 0] * q_im[j, 0]
+            for m in range(1, lp1):
+                dot += 2.0 * (q_re[i, m] * q_re[j, m] + q_im[i, m] * q_im[j, m])
+            acc += dot / np.sqrt(norms[i] * norms[j])
+        out[i] = acc / (stop - start)
+
+
+@njit
+def shell_average(indptr, indices, values, out):
+    """Seed 003 eq 15: ``out[i] = (values[i] + sum_{j in N_b(i)} values[j]) / (1 + N_b(i))``."""
+    n = indptr.shape[0] - 1
+    for i in range(n):
+        acc = values[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            acc += values[indices[k]]
+        out[i] = acc / (1 + indptr[i + 1] - indptr[i])
+
+
+@njit
+def psi_k(indptr, bvec, k, out_re, out_im):
+    """2D bond order ``psi_k(i) = (1/N_b) sum_j exp(i k theta_ij)``; NaN without neighbours."""
+    n = indptr.shape[0] - 1
+    for i in range(n):
+        start = indptr[i]
+        stop = indptr[i + 1]
+        if stop == start:
+            out_re[i] = np.nan
+            out_im[i] = np.nan
+            continue
+        sr = 0.0
+        si = 0.0
+        for b in range(start, stop):
+            th = np.arctan2(bvec[b, 1], bvec[b, 0])
+            sr += np.cos(k * th)
+            si += np.sin(k * th)
+        out_re[i] = sr / (stop - start)
+        out_im[i] = si / (stop - start)

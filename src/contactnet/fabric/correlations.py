@@ -1,0 +1,391 @@
+"""Spatial stress correlations (seed 001 eq 3) and the velocity correlation C_v(x) (seed 000 Fig. 4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import as_float_array, check_scalar
+from ..box import Box
+from ..errors import ValidationError
+from . import _kernels
+from ._common import cell_grid, check_cutoff, check_snapshot, fractional_wrapped
+from .stress import particle_stresslets
+
+__all__ = ["StressCorrelation", "stress_correlation", "stress_correlation_from_arrays", "particle_stress_values",
+           "VelocityCorrelation", "velocity_correlation"]
+
+_COMPONENTS = ("xy", "xx", "yy", "zz", "pressure", "n1")
+
+
+def particle_stress_values(snapshot, component: str = "xy", kind: str = "total") -> np.ndarray:
+    """One scalar per particle from its stresslet ``S_i`` (a particle stress, seed 001 eq 3).
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+    component : {"xy", "xx", "yy", "zz", "pressure", "n1"}
+        ``xy`` the symmetric shear part ``(S_xy + S_yx)/2``; ``pressure``
+        ``-tr(S)/d``; ``n1`` ``S_xx - S_yy``.
+    kind : str
+        Force kind, as :func:`particle_stresslets`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N,)
+    """
+    s = particle_stresslets(snapshot, kind)
+    return _component(s, component)
+
+
+def _component(s, component):
+    if component == "xy":
+        return 0.5 * (s[:, 0, 1] + s[:, 1, 0])
+    if component == "xx":
+        return s[:, 0, 0].copy()
+    if component == "yy":
+        return s[:, 1, 1].copy()
+    if component == "zz":
+        if s.shape[1] < 3:
+            raise ValidationError("component 'zz' needs a 3D snapshot", name="component")
+        return s[:, 2, 2].copy()
+    if component == "pressure":
+        return -np.trace(s, axis1=1, axis2=2) / s.shape[1]
+    if component == "n1":
+        return s[:, 0, 0] - s[:, 1, 1]
+    raise ValidationError(f"component must be one of {list(_COMPONENTS)} (got {component!r})", name="component")
+
+
+@dataclass(frozen=True)
+class StressCorrelation:
+    """Spatial correlation of particle stress fluctuations (seed 001 eq 3).
+
+    Attributes
+    ----------
+    r_edges : numpy.ndarray, shape (n_r + 1,)
+    r_centres : numpy.ndarray, shape (n_r,)
+    theta_edges : numpy.ndarray, shape (n_theta + 1,)
+        In-plane angle of ``r_ij`` from the flow axis, ``0 .. 2 pi``.
+    s : numpy.ndarray, shape (n_r,)
+        Angular average ``<S(r)>``: pair average of ``sigma'_i sigma'_j`` over
+        pairs at separation r and frames, divided by the pair average of
+        ``<sigma_i><sigma_j>`` over the same pairs.  NaN in empty bins.
+    s_theta : numpy.ndarray, shape (n_r, n_theta)
+        The angle-resolved ``S(r, theta)``.
+    pair_counts : numpy.ndarray, shape (n_r, n_theta)
+        Ordered pairs behind each bin (summed over frames).
+    susceptibility : float
+        ``chi^ = (1/V^) integral_{2a}^{L/2} S(r) d^d x`` with
+        ``V^ = integral_{2a}^{L/2} d^d x``: the volume average of ``<S(r)>``
+        over the shell ``2a <= r <= r_max`` (bins whose centre lies in it).
+    mean : numpy.ndarray, shape (N,)
+        Each particle's ensemble mean ``<sigma_i>``.
+    n_frames : int
+    """
+
+    r_edges: np.ndarray
+    r_centres: np.ndarray
+    theta_edges: np.ndarray
+    s: np.ndarray
+    s_theta: np.ndarray
+    pair_counts: np.ndarray
+    susceptibility: float
+    mean: np.ndarray
+    n_frames: int
+
+
+def _as_boxes(boxes, n_frames):
+    if isinstance(boxes, Box):
+        return [boxes] * n_frames
+    boxes = list(boxes)
+    if len(boxes) != n_frames or not all(isinstance(b, Box) for b in boxes):
+        raise ValidationError(f"'boxes' must be one Box or a sequence of {n_frames} Box objects", name="boxes")
+    return boxes
+
+
+def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None = None, n_r: int = 50,
+                                   n_theta: int = 1, r_min: float = 0.0) -> StressCorrelation:
+    """Seed 001 eq 3 from arrays: particle positions and one stress value per particle and frame.
+
+    Parameters
+    ----------
+    positions : array_like, shape (T, N, d)
+        Positions per frame (particle k is the same particle in every frame).
+    values : array_like, shape (T, N)
+        Particle stress ``sigma_i(t)`` (e.g. the xy stresslet component).
+    boxes : Box or sequence of T Box
+        The box of each frame (the Lees–Edwards tilt changes with strain).
+    r_max : float, optional
+        Largest separation; default half the smallest periodic plane spacing
+        over the frames (``L/2``).
+    n_r, n_theta : int
+        Radial bins over ``[0, r_max)``; angular bins over ``[0, 2 pi)``
+        (1: angular average only).
+    r_min : float
+        Lower end of the susceptibility integral (``2a``, the contact
+        distance).  Default 0.
+
+    Returns
+    -------
+    StressCorrelation
+
+    Raises
+    ------
+    ValidationError
+        Shape mismatches, fewer than 1 frame or 2 particles, ``r_max`` beyond
+        half a periodic plane spacing of some frame.
+
+    References
+    ----------
+    Seed 001 eq 3 and the fluctuation susceptibility defined after it.
+
+    Notes
+    -----
+    ``sigma'_i(t) = sigma_i(t) - <sigma_i>`` with ``<sigma_i>`` the mean over
+    frames.  Pairs are counted with a cell list of cells at least ``r_max``
+    wide: with ``r_max = L/2`` this is the all-pairs loop, O(T N^2) — about
+    ``T N^2 / 2 * 2 ns`` (N = 10^4, T = 10^3: a few minutes on one core;
+    see ``benchmarks/bench_analysis.py``).  A smaller ``r_max`` costs
+    O(T N rho r_max^d).
+    """
+    values = as_float_array(values, "values", (None, None))
+    t, n = values.shape
+    positions = as_float_array(positions, "positions", (t, n, None))
+    if t < 1 or n < 2:
+        raise ValidationError(f"need at least 1 frame and 2 particles (got {t} frames of {n})", name="values")
+    boxes = _as_boxes(boxes, t)
+    d = boxes[0].dim
+    if positions.shape[2] != d:
+        raise ValidationError(f"array 'positions' has {positions.shape[2]} columns; the box is {d}D", name="positions")
+    n_r, n_theta = int(n_r), int(n_theta)
+    if n_r < 1 or n_theta < 1:
+        raise ValidationError(f"n_r and n_theta must be >= 1 (got {n_r}, {n_theta})", name="n_r")
+    if r_max is None:
+        r_max = min(0.5 * b.plane_spacings()[b.periodic].min() if b.periodic.any() else b.plane_spacings().max()
+                    for b in boxes)
+    r_max = check_scalar(r_max, "r_max", positive=True)
+    r_min = check_scalar(r_min, "r_min", nonnegative=True)
+    for b in boxes:
+        check_cutoff(b, r_max, "r_max")
+    mean = values.mean(axis=0)
+    fluct = values - mean
+    num = np.zeros((n_r, n_theta))
+    den = np.zeros((n_r, n_theta))
+    cnt = np.zeros((n_r, n_theta))
+    for k in range(t):
+        box = boxes[k]
+        pos = np.ascontiguousarray(positions[k])
+        _kernels.pair_product_sums(pos, fractional_wrapped(box, pos), box.cell, box.periodic, cell_grid(box, r_max),
+                                   np.ascontiguousarray(fluct[k]), mean, r_max, n_r, n_theta, num, den, cnt)
+    r_edges = np.linspace(0.0, r_max, n_r + 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s_theta = np.where(cnt > 0, num / den, np.nan)
+        s = np.where(cnt.sum(1) > 0, num.sum(1) / den.sum(1), np.nan)
+    centres = 0.5 * (r_edges[1:] + r_edges[:-1])
+    if d == 2:
+        shell = np.pi * (r_edges[1:] ** 2 - r_edges[:-1] ** 2)
+    else:
+        shell = 4.0 / 3.0 * np.pi * (r_edges[1:] ** 3 - r_edges[:-1] ** 3)
+    inside = (centres >= r_min) & np.isfinite(s)
+    chi = float(np.sum(s[inside] * shell[inside]) / np.sum(shell[inside])) if inside.any() else float("nan")
+    return StressCorrelation(r_edges, centres, np.linspace(0, 2 * np.pi, n_theta + 1), s, s_theta, cnt, chi, mean, t)
+
+
+def stress_correlation(snapshots, component: str = "xy", kind: str = "total", r_max: float | None = None,
+                       n_r: int = 50, n_theta: int = 1, r_min: float | None = None) -> StressCorrelation:
+    """Spatial correlation ``S(r)`` of particle stress fluctuations over a time series (seed 001 eq 3).
+
+    Parameters
+    ----------
+    snapshots : sequence of Snapshot
+        Frames with the same particles in the same order.
+    component : str
+        Which scalar of each particle's stresslet (see
+        :func:`particle_stress_values`); default ``"xy"``.
+    kind : str
+        Force kind (``"total"``, ``"contact"``, ``"hydrodynamic"``, ...).
+    r_max : float, optional
+        Default ``L/2`` (half the smallest periodic plane spacing).
+    n_r, n_theta : int
+        Radial and angular bins (``n_theta = 1``: angular average only).
+    r_min : float, optional
+        Start of the susceptibility integral; default ``2a`` with ``a`` the
+        mean radius.
+
+    Returns
+    -------
+    StressCorrelation
+
+    Raises
+    ------
+    ValidationError
+        Frames with different particle counts, or as
+        :func:`stress_correlation_from_arrays`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from contactnet import Box, Contacts, Snapshot
+    >>> rng = np.random.default_rng(0)
+    >>> pos = rng.uniform(0, 10, (50, 2))
+    >>> frames = [Snapshot(pos, np.full(50, 0.3), Box([10.0, 10.0]),
+    ...                    Contacts(np.arange(49), np.arange(1, 50), normal_force=rng.uniform(1, 2, 49)))
+    ...           for _ in range(4)]
+    >>> c = stress_correlation(frames, "pressure", n_r=5)
+    >>> c.s.shape, c.n_frames
+    ((5,), 4)
+
+    References
+    ----------
+    Seed 001 eq 3 and the fluctuation susceptibility ``chi^``.
+    """
+    frames = list(snapshots)
+    if not frames:
+        raise ValidationError("stress_correlation needs at least one snapshot", name="snapshots")
+    n = frames[0].n_particles
+    for k, f in enumerate(frames):
+        check_snapshot(f, "stress_correlation")
+        if f.n_particles != n:
+            raise ValidationError(f"snapshot {k} has {f.n_particles} particles; snapshot 0 has {n} (the same "
+                                  "particles are needed in every frame)", name="snapshots")
+    values = np.stack([particle_stress_values(f, component, kind) for f in frames])
+    positions = np.stack([f.positions for f in frames])
+    if r_min is None:
+        r_min = 2.0 * float(frames[0].radii.mean())
+    return stress_correlation_from_arrays(positions, values, [f.box for f in frames], r_max, n_r, n_theta, r_min)
+
+
+@dataclass(frozen=True)
+class VelocityCorrelation:
+    """Velocity correlation along the flow direction (seed 000 Fig. 4).
+
+    Attributes
+    ----------
+    x_edges : numpy.ndarray, shape (n_x + 1,)
+    x_centres : numpy.ndarray, shape (n_x,)
+    c : numpy.ndarray, shape (n_x,)
+        ``C_v(x) = <u_i u_j>`` over pairs in the same layer at flow
+        separation ``|dx|`` in the bin (NaN in empty bins).
+    c0 : float
+        ``<u_i^2>``, the value at x = 0 (divide by it for the normalised form).
+    pair_counts : numpy.ndarray, shape (n_x,)
+    """
+
+    x_edges: np.ndarray
+    x_centres: np.ndarray
+    c: np.ndarray
+    c0: float
+    pair_counts: np.ndarray
+
+    @property
+    def normalized(self) -> np.ndarray:
+        """``C_v(x) / C_v(0)``."""
+        return self.c / self.c0
+
+
+def velocity_correlation(snapshots, component: str = "y", shear_rate: float | None = None, band: float | None = None,
+                         x_max: float | None = None, n_x: int = 50) -> VelocityCorrelation:
+    """``C_v(x) = <v_y(x) v_y(0)>`` along the flow direction with the affine flow removed (seed 000 Fig. 4).
+
+    Parameters
+    ----------
+    snapshots : Snapshot or sequence of Snapshot
+        Frames with velocities; correlations are averaged over all frames.
+    component : {"y", "x", "z"}
+        Velocity component correlated (``"y"``, the gradient component, as in
+        seed 000).
+    shear_rate : float, optional
+        The imposed rate; the affine flow ``(rate * y, 0)`` is subtracted from
+        the velocities (measured from the box centre in y).  Default: fitted
+        per frame as the least-squares slope of ``v_x`` against ``y``.  The
+        y component is unaffected by simple shear, so this matters for
+        ``component="x"`` only.
+    band : float, optional
+        Pairs count when ``|dy| < band`` (and ``|dz| < band`` in 3D): the same
+        layer.  Default one mean diameter.
+    x_max : float, optional
+        Largest flow separation; default ``L_x / 2``.
+    n_x : int
+        Bins over ``[0, x_max)``.
+
+    Returns
+    -------
+    VelocityCorrelation
+
+    Raises
+    ------
+    ValidationError
+        Missing velocities, an unknown component, ``band`` beyond half a
+        periodic plane spacing.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from contactnet import Box, Snapshot
+    >>> rng = np.random.default_rng(0)
+    >>> pos = rng.uniform(0, 20, (400, 2))
+    >>> snap = Snapshot(pos, np.full(400, 0.5), Box([20.0, 20.0]), velocities=rng.normal(size=(400, 2)))
+    >>> cv = velocity_correlation(snap, n_x=5)
+    >>> bool(np.all(np.abs(cv.normalized) < 0.3))    # uncorrelated velocities
+    True
+
+    References
+    ----------
+    Seed 000, Fig. 4 (C. Heussinger, PRE 88, 2013: growing length scale in
+    the shear-thickening regime).
+
+    Notes
+    -----
+    Layer cell list (one cell along x, strips of height ``band`` along y):
+    O(N^2 band / L_y) per frame.
+    """
+    from ..snapshot import Snapshot
+
+    frames = [snapshots] if isinstance(snapshots, Snapshot) else list(snapshots)
+    if not frames:
+        raise ValidationError("velocity_correlation needs at least one snapshot", name="snapshots")
+    axis = {"x": 0, "y": 1, "z": 2}.get(component)
+    if axis is None or axis >= frames[0].dim:
+        raise ValidationError(f"component must be one of 'x', 'y'{', z' if frames[0].dim == 3 else ''} "
+                              f"(got {component!r})", name="component")
+    n_x = int(n_x)
+    if n_x < 1:
+        raise ValidationError(f"n_x must be >= 1 (got {n_x})", name="n_x")
+    num = np.zeros(n_x)
+    cnt = np.zeros(n_x)
+    sq = 0.0
+    n_sq = 0
+    x_max0 = x_max
+    for k, snap in enumerate(frames):
+        check_snapshot(snap, "velocity_correlation")
+        if snap.velocities is None:
+            raise ValidationError(f"snapshot {k} has no velocities", name="velocities")
+        box = snap.box
+        u = snap.velocities[:, axis].copy()
+        if axis == 0:
+            y = snap.positions[:, 1] - box.origin[1] - 0.5 * box.lengths[1]
+            if shear_rate is None:
+                yc = y - y.mean()
+                rate = float(np.dot(yc, u - u.mean()) / np.dot(yc, yc)) if np.dot(yc, yc) > 0 else 0.0
+            else:
+                rate = check_scalar(shear_rate, "shear_rate")
+            u -= rate * y
+        u -= u.mean()
+        b = 2.0 * float(snap.radii.mean()) if band is None else check_scalar(band, "band", positive=True)
+        xm = 0.5 * float(box.lengths[0]) if x_max0 is None else check_scalar(x_max0, "x_max", positive=True)
+        if box.periodic[0] and xm > 0.5 * box.lengths[0] * (1 + 1e-12):
+            raise ValidationError(f"'x_max' = {xm:g} exceeds half the box length {0.5 * box.lengths[0]:g}",
+                                  name="x_max")
+        check_cutoff(box, b, "band")
+        n_cells = cell_grid(box, b)
+        n_cells[0] = 1
+        _kernels.layer_pair_sums(snap.positions, fractional_wrapped(box, snap.positions), box.cell, box.periodic,
+                                 n_cells, np.ascontiguousarray(u), b, xm, n_x, num, cnt)
+        sq += float(np.dot(u, u))
+        n_sq += len(u)
+        x_max = xm
+    edges = np.linspace(0.0, x_max, n_x + 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c = np.where(cnt > 0, num / cnt, np.nan)
+    return VelocityCorrelation(edges, 0.5 * (edges[1:] + edges[:-1]), c, sq / n_sq, cnt)

@@ -1,0 +1,252 @@
+"""Contact fabric tensors, their eigen-decomposition and anisotropy (SPEC.md section 4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._validation import as_float_array
+from ..errors import ValidationError
+from . import _kernels
+from ._common import check_snapshot, touching_mask
+
+__all__ = ["fabric_tensor", "FabricEigen", "fabric_eigen", "anisotropy", "NormalAnisotropies",
+           "normal_anisotropies"]
+
+
+def fabric_tensor(snapshot, weighted: bool = False, normalization: str = "contact") -> np.ndarray:
+    """Contact fabric tensor ``R = (1/N_c) sum_c n_c (x) n_c`` or its force-weighted form.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        Must carry contacts.  Only touching contacts count (states 1, 2, 3;
+        lubricated pairs, state 0, are left out); when the state is unknown
+        every listed pair counts.  ``n_c = r_ij / |r_ij|`` from
+        :meth:`Snapshot.branch_vectors`.
+    weighted : bool
+        ``False``: plain fabric.  ``True``: force-weighted fabric
+        ``F = sum_c f_c n_c (x) n_c / sum_c f_c`` (seed 002 eq 26) with the
+        normal force magnitudes ``f_c`` (``contacts.normal_force``).
+    normalization : {"contact", "particle"}
+        ``"contact"`` divides by the number of contacts (trace 1);
+        ``"particle"`` is seed 004's ``(1/N) sum_i sum_{j != i} n_ij (x) n_ij``
+        over both orders of every pair (trace = mean contact number Z).  For the
+        weighted fabric, ``"particle"`` multiplies by ``2 N_c / N`` likewise.
+
+    Returns
+    -------
+    numpy.ndarray, shape (d, d)
+        Symmetric tensor.  Zeros when no contact touches.
+
+    Raises
+    ------
+    ValidationError
+        No contacts, an unknown normalisation, ``weighted=True`` without
+        normal forces, or touching contacts whose forces sum to zero.
+
+    Examples
+    --------
+    >>> from contactnet.generators import jittered_lattice_network
+    >>> snap = jittered_lattice_network(400, 0.5, z_target=6.0, jitter=0.0, seed=1)
+    >>> R = fabric_tensor(snap)
+    >>> bool(abs(R[0, 0] - 0.5) < 1e-12 and abs(R[0, 1]) < 1e-12)
+    True
+
+    References
+    ----------
+    SPEC.md section 4; seed 002 (force-weighted fabric, eq 26); seed 004
+    (per-particle normalisation, eq 3).
+
+    Notes
+    -----
+    O(N_c) time, O(1) extra memory.
+    """
+    snapshot = check_snapshot(snapshot, "fabric_tensor")
+    if normalization not in ("contact", "particle"):
+        raise ValidationError(f"normalization must be 'contact' or 'particle' (got {normalization!r})",
+                              name="normalization")
+    contacts = snapshot.require_contacts()
+    branch = snapshot.branch_vectors()
+    use = touching_mask(contacts)
+    d = snapshot.dim
+    out = np.zeros((d, d))
+    if weighted:
+        if contacts.normal_force is None:
+            raise ValidationError("the force-weighted fabric needs contacts.normal_force (normal force magnitudes)",
+                                  name="normal_force")
+        weight = np.ascontiguousarray(contacts.normal_force)
+    else:
+        weight = np.ones(len(contacts))
+    total = _kernels.fabric_sum(branch, weight, use, out)
+    n_used = int(np.count_nonzero(use & (np.einsum("ij,ij->i", branch, branch) > 0)))
+    if n_used == 0:
+        return out
+    if total == 0.0:
+        raise ValidationError("the touching contacts' normal forces sum to zero; the force-weighted fabric is "
+                              "undefined", name="normal_force")
+    out /= total
+    if normalization == "particle":
+        out *= 2.0 * n_used / snapshot.n_particles
+    return out
+
+
+@dataclass(frozen=True)
+class FabricEigen:
+    """Eigen-decomposition of a symmetric (d, d) tensor.
+
+    Attributes
+    ----------
+    eigenvalues : numpy.ndarray, shape (d,)
+        Descending.
+    eigenvectors : numpy.ndarray, shape (d, d)
+        Column k belongs to ``eigenvalues[k]``; each column's first nonzero
+        component among (x, y) made non-negative in x for a stable sign.
+    anisotropy : float
+        ``A = 1 - lambda_min / lambda_max`` (0 isotropic, 1 maximal); NaN when
+        ``lambda_max == 0``.
+    angle : float
+        Direction of the principal (largest-eigenvalue) axis in the flow-gradient
+        plane, radians from the x axis counter-clockwise, in ``(-pi/2, pi/2]``
+        (an axis, so defined modulo pi).  In 3D the angle of the axis'
+        projection on the (x, y) plane.
+    """
+
+    eigenvalues: np.ndarray
+    eigenvectors: np.ndarray
+    anisotropy: float
+    angle: float
+
+
+def _symmetric(tensor, name="tensor") -> np.ndarray:
+    t = as_float_array(tensor, name, (None, None))
+    if t.shape[0] != t.shape[1] or t.shape[0] not in (2, 3):
+        raise ValidationError(f"array '{name}' has shape {t.shape}; expected (2, 2) or (3, 3)", name=name)
+    return 0.5 * (t + t.T)
+
+
+def fabric_eigen(tensor) -> FabricEigen:
+    """Eigenvalues, eigenvectors, anisotropy and principal angle of a fabric (or stress) tensor.
+
+    Parameters
+    ----------
+    tensor : array_like, shape (d, d)
+        Symmetric (its symmetric part is used).
+
+    Returns
+    -------
+    FabricEigen
+
+    Raises
+    ------
+    ValidationError
+        Not a finite square 2x2 or 3x3 array.
+
+    Examples
+    --------
+    >>> e = fabric_eigen([[0.75, 0.0], [0.0, 0.25]])
+    >>> e.eigenvalues.tolist(), round(e.anisotropy, 12), e.angle
+    ([0.75, 0.25], 0.666666666667, 0.0)
+
+    References
+    ----------
+    Seed 002, eqs 26-27 (eigenvalues of the fabric, anisotropy A).
+    """
+    t = _symmetric(tensor)
+    values, vectors = np.linalg.eigh(t)
+    values = values[::-1].copy()
+    vectors = vectors[:, ::-1].copy()
+    for k in range(vectors.shape[1]):
+        v = vectors[:, k]
+        lead = v[0] if abs(v[0]) > 1e-14 else v[1] if abs(v[1]) > 1e-14 else v[-1]
+        if lead < 0:
+            vectors[:, k] = -v
+    lam_max, lam_min = values[0], values[-1]
+    a = float(1.0 - lam_min / lam_max) if lam_max != 0 else float("nan")
+    v = vectors[:, 0]
+    angle = float(np.arctan2(v[1], v[0]))
+    if angle <= -np.pi / 2:
+        angle += np.pi
+    elif angle > np.pi / 2:
+        angle -= np.pi
+    return FabricEigen(values, vectors, a, angle)
+
+
+def anisotropy(tensor) -> float:
+    """Anisotropy ``A = 1 - lambda_min / lambda_max`` of a symmetric tensor (seed 002 eq 27).
+
+    Parameters
+    ----------
+    tensor : array_like, shape (d, d)
+
+    Returns
+    -------
+    float
+        0 for an isotropic tensor, 1 when the smallest eigenvalue vanishes
+        (all contacts along one axis); NaN for the zero tensor.
+
+    Examples
+    --------
+    >>> anisotropy([[1.0, 0.0], [0.0, 0.0]])
+    1.0
+
+    References
+    ----------
+    Seed 002 section on contact anisotropy (eigenvalues of eq 26).
+    """
+    return fabric_eigen(tensor).anisotropy
+
+
+@dataclass(frozen=True)
+class NormalAnisotropies:
+    """Normal anisotropies of seed 004 (NaN where a denominator vanishes).
+
+    ``eps_x = (sigma_xx / sigma_yy - 1) / 2``, ``rho_x = (R_xx / R_yy - 1) / 2``;
+    ``eps_z``, ``rho_z`` the same with zz (NaN in 2D).
+    """
+
+    eps_x: float
+    rho_x: float
+    eps_z: float
+    rho_z: float
+
+
+def normal_anisotropies(stress, fabric) -> NormalAnisotropies:
+    """Normal anisotropies ``2 eps_x = sigma_xx/sigma_yy - 1`` and ``2 rho_x = R_xx/R_yy - 1``.
+
+    Parameters
+    ----------
+    stress : array_like, shape (d, d)
+        Stress tensor (any sign convention: only ratios enter).
+    fabric : array_like, shape (d, d)
+        Fabric tensor (either normalisation).
+
+    Returns
+    -------
+    NormalAnisotropies
+
+    Examples
+    --------
+    >>> r = normal_anisotropies([[-3.0, 0.0], [0.0, -2.0]], [[0.6, 0.0], [0.0, 0.4]])
+    >>> round(r.eps_x, 12), round(r.rho_x, 12)
+    (0.25, 0.25)
+
+    References
+    ----------
+    Seed 004, Fig. 4 and the text around it (``sigma_xx/sigma_yy - 1 = 2 eps_x``,
+    ``R_xx/R_yy - 1 = 2 rho_x``).
+    """
+    s = _symmetric(stress, "stress")
+    r = _symmetric(fabric, "fabric")
+    if s.shape != r.shape:
+        raise ValidationError(f"stress has shape {s.shape} but fabric has {r.shape}; expected the same", name="fabric")
+
+    def half(t, a, b):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return float(0.5 * (t[a, a] / t[b, b] - 1.0)) if t[b, b] != 0 else float("nan")
+
+    nan = float("nan")
+    ez = half(s, 2, 1) if s.shape[0] == 3 else nan
+    rz = half(r, 2, 1) if r.shape[0] == 3 else nan
+    return NormalAnisotropies(half(s, 0, 1), half(r, 0, 1), ez, rz)
