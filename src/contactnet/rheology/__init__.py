@@ -1,0 +1,8 @@
+"""Mean-field rheology models and fits on plain arrays (SPEC.md section 5).
+
+Imports nothing from the rest of contactnet except :mod:`contactnet.errors`
+and :mod:`contactnet._validation`.
+"""
+from .frictional_fraction import CallableFraction, ExponentialFraction
+from .wyart_cates import (CriticalPoint, FlowCurve, Regime, SusceptibilityExponents, SusceptibilityFit,
+                          WyartCates)
