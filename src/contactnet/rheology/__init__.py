@@ -6,3 +6,5 @@ and :mod:`contactnet._validation`.
 from .frictional_fraction import CallableFraction, ExponentialFraction
 from .wyart_cates import (CriticalPoint, FlowCurve, Regime, SusceptibilityExponents, SusceptibilityFit,
                           WyartCates)
+from .maron_pierce import MaronPierceFit, fit_maron_pierce, maron_pierce
+from .wyart_cates_fit import FrictionalFractionFit, WyartCatesFit, fit_frictional_fraction, fit_wyart_cates
