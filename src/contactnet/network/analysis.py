@@ -160,9 +160,9 @@ def frictional_network(snapshot: Snapshot, include_sliding: bool = False) -> Fri
     -----
     O(N + E) for the graph, components, size distribution and triangles on
     bounded-degree graphs (triangles are O(E^1.5) in the worst case), plus
-    O(E alpha(E)) for the wrapping union-find.  About 0.2-0.3 s for
-    N = 10^6 disks with 2 x 10^6 frictional contacts on one core
-    (``benchmarks/bench_network.py``).
+    O(E alpha(E)) for the wrapping union-find.  About 0.3 s for N = 10^6
+    disks with 2 x 10^6 frictional contacts on one core after JIT (graph
+    0.03 s, clusters 0.05 s, triangles 0.09 s, wrapping 0.1 s).
 
     References
     ----------
