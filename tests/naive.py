@@ -177,6 +177,147 @@ def cluster_wrapping_bfs(n_nodes, i, j, branch, labels, n_labels, cell, periodic
 # ======================================================================
 
 
+def fabric_naive(branch, weights, use):
+    """``sum_c w_c n_c n_c^T / sum_c w_c`` over used contacts, one outer product at a time."""
+    d = len(branch[0]) if len(branch) else 2
+    total = np.zeros((d, d))
+    wsum = 0.0
+    for b, w, u in zip(branch, weights, use):
+        if not u:
+            continue
+        n = np.asarray(b, float) / np.linalg.norm(b)
+        total += w * np.outer(n, n)
+        wsum += w
+    return total / wsum
+
+
+def angle_of(v):
+    """In-plane angle of a vector in [0, 2 pi)."""
+    return math.atan2(v[1], v[0]) % (2 * math.pi)
+
+
+def angular_histogram_naive(branch, pair_class, use, n_bins, n_classes):
+    """Each used contact at theta and theta + pi, binned with numpy.histogram."""
+    out = np.zeros((n_classes, n_bins))
+    edges = np.linspace(0, 2 * math.pi, n_bins + 1)
+    for b, k, u in zip(branch, pair_class, use):
+        if not u:
+            continue
+        th = angle_of(b)
+        for t in (th, (th + math.pi) % (2 * math.pi)):
+            out[k] += np.histogram([t], bins=edges)[0]
+    return out
+
+
+def all_pair_vectors(positions, cell, periodic):
+    """Every unordered pair (p, q, r_pq) with the SPEC minimum-image rule."""
+    n = len(positions)
+    for p in range(n):
+        for q in range(p + 1, n):
+            yield p, q, minimum_image_rule(np.asarray(positions[q]) - positions[p], cell, periodic)
+
+
+def pair_histogram_naive(positions, cell, periodic, species, n_species, r_max, n_r, n_theta):
+    """Ordered-pair counts (S, S, n_r, n_theta) by checking every pair."""
+    out = np.zeros((n_species, n_species, n_r, n_theta))
+    for p, q, v in all_pair_vectors(positions, cell, periodic):
+        r = math.sqrt(v @ v)
+        if r >= r_max:
+            continue
+        kr = min(int(r / (r_max / n_r)), n_r - 1)
+        th = angle_of(v)
+        k1 = min(int(th / (2 * math.pi / n_theta)), n_theta - 1)
+        k2 = min(int(((th + math.pi) % (2 * math.pi)) / (2 * math.pi / n_theta)), n_theta - 1)
+        out[species[p], species[q], kr, k1] += 1
+        out[species[q], species[p], kr, k2] += 1
+    return out
+
+
+def pair_product_sums_naive(positions, cell, periodic, fluct, mean, r_max, n_r):
+    """Angularly averaged numerator, denominator and count of seed 001 eq 3, every pair."""
+    num, den, cnt = np.zeros(n_r), np.zeros(n_r), np.zeros(n_r)
+    for p, q, v in all_pair_vectors(positions, cell, periodic):
+        r = math.sqrt(v @ v)
+        if r >= r_max:
+            continue
+        k = min(int(r / (r_max / n_r)), n_r - 1)
+        num[k] += 2 * fluct[p] * fluct[q]
+        den[k] += 2 * mean[p] * mean[q]
+        cnt[k] += 2
+    return num, den, cnt
+
+
+def layer_pair_sums_naive(positions, cell, periodic, values, band, x_max, n_x):
+    """Pairs with |dy|, |dz| < band binned by |dx|, every pair."""
+    num, cnt = np.zeros(n_x), np.zeros(n_x)
+    for p, q, v in all_pair_vectors(positions, cell, periodic):
+        if any(abs(x) >= band for x in v[1:]) or abs(v[0]) >= x_max:
+            continue
+        k = min(int(abs(v[0]) / (x_max / n_x)), n_x - 1)
+        num[k] += values[p] * values[q]
+        cnt[k] += 1
+    return num, cnt
+
+
+def stress_naive(branch, force, volume):
+    """``(1/V) sum_c r_c F_c^T``."""
+    return sum(np.outer(b, f) for b, f in zip(branch, force)) / volume
+
+
+def stresslets_naive(n, i, j, branch, force):
+    """Per-particle ``S_i = 1/2 sum_j r_ij F_ij^T`` visiting both orders of each pair."""
+    d = len(branch[0])
+    out = np.zeros((n, d, d))
+    for p, q, b, f in zip(i, j, branch, force):
+        b = np.asarray(b, float)
+        f = np.asarray(f, float)
+        out[p] += 0.5 * np.outer(b, f)
+        out[q] += 0.5 * np.outer(-b, -f)      # r_ji = -r_ij, F_ji = -F_ij
+    return out
+
+
+def qlm_naive(neighbour_vectors, l):
+    """``q_lm = mean_j Y_lm(r_ij)`` for m = -l..l with scipy's spherical harmonics."""
+    from scipy.special import sph_harm_y
+
+    out = np.zeros(2 * l + 1, complex)
+    if len(neighbour_vectors) == 0:
+        return out
+    for v in neighbour_vectors:
+        x, y, z = v
+        r = math.sqrt(x * x + y * y + z * z)
+        polar = math.acos(max(-1.0, min(1.0, z / r)))
+        azim = math.atan2(y, x)
+        for m in range(-l, l + 1):
+            out[m + l] += sph_harm_y(l, m, polar, azim)
+    return out / len(neighbour_vectors)
+
+
+def steinhardt_naive(neighbours_of, l):
+    """Steinhardt q_l per particle from a dict/list of neighbour vectors."""
+    out = []
+    for vecs in neighbours_of:
+        q = qlm_naive(vecs, l)
+        out.append(math.sqrt(4 * math.pi / (2 * l + 1) * float(np.sum(np.abs(q) ** 2))))
+    return np.array(out)
+
+
+def eslami_naive(neighbour_ids, qlm):
+    """Seed 003 eqs 13-15 literally: normalised q_lm, sum over m = -l..l, then the shell average."""
+    n = len(neighbour_ids)
+    hat = [q / np.linalg.norm(q) for q in qlm]
+    local = np.array([np.mean([np.sum(hat[i] * np.conj(hat[j])).real for j in neighbour_ids[i]])
+                      for i in range(n)])
+    avg = np.array([(local[i] + sum(local[j] for j in neighbour_ids[i])) / (1 + len(neighbour_ids[i]))
+                    for i in range(n)])
+    return local, avg
+
+
+def psi_naive(neighbour_vectors, k):
+    """``mean_j exp(i k theta_ij)``."""
+    return np.mean([np.exp(1j * k * math.atan2(v[1], v[0])) for v in neighbour_vectors])
+
+
 # ======================================================================
 # simulators (contactnet/simulators/lfdem2d/_kernels.py)
 # ======================================================================
