@@ -137,6 +137,7 @@ def test_identities_on_random_lattice_network():
     rest = np.delete(net.cluster_sizes, net.largest_cluster)
     assert net.mean_finite_cluster_size == pytest.approx((rest ** 2).sum() / rest.sum())
     assert net.wraps.shape == (net.n_clusters, 2)
+    assert np.array_equal(net.edges, frictional_contacts(snap)) and np.all(snap.contacts.state[net.edges] == 2)
     assert "FrictionalNetwork(N=" in repr(net)
 
 

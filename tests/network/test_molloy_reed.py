@@ -137,3 +137,14 @@ def test_molloy_reed_rejects_bad_moments():
         molloy_reed(0.0, 1.0)
     with pytest.raises(ValidationError):
         molloy_reed(float("nan"), 1.0)
+
+
+def test_series_s_from_sampled_moments_matches_pooled_cluster_size():
+    # four independent Poisson(0.7) graphs: s from <Z>, <Z^2> averaged over configurations
+    # is the measured mean finite cluster size pooled over them, 1 / (1 - 0.7) = 3.33
+    rng = np.random.default_rng(7)
+    series = network_series(configuration_snapshot(rng.poisson(0.7, 50_000), rng) for _ in range(4))
+    assert series.n_configurations == 4 and not series.giant_predicted
+    assert series.molloy_reed_s == pytest.approx(1 / 0.3, rel=0.03)
+    assert series.pooled_finite_cluster_size == pytest.approx(series.molloy_reed_s, rel=0.04)
+    assert series.avg_largest_fraction < 0.01

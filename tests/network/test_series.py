@@ -33,6 +33,10 @@ def test_averages_are_over_configurations_and_s_comes_from_the_averages():
     assert series.time.tolist() == [0.0, 1.0] and series.strain.tolist() == [0.1, 0.2]
     assert series.z_net[0] == 1.0 and math.isnan(series.z_net[1]) and series.avg_z_net == 1.0
     assert not series.giant_predicted and series.wrap_probability.tolist() == [0.0, 0.0]
+    # pooled clusters: 5 dimers + 10 singles; without each configuration's largest, 4 dimers + 9 singles
+    assert series.size_distribution[0].tolist() == [1, 2] and series.size_distribution[1].tolist() == [10, 5]
+    assert series.mean_finite_cluster_size.tolist() == [2.0, 1.0]
+    assert series.pooled_finite_cluster_size == pytest.approx((4 * 4 + 9) / (4 * 2 + 9))
 
 
 def test_prediction_and_measurement_reported_side_by_side():

@@ -35,6 +35,9 @@ class FrictionalNetwork:
         Frictional contacts E (edges of the graph).
     include_sliding : bool
         Whether sliding contacts (state 1) were counted.
+    edges : numpy.ndarray of int64, shape (E,)
+        Rows of ``snapshot.contacts`` that are edges (ascending), e.g. to
+        select the frictional contacts for a fabric or stress.
     degrees : numpy.ndarray of int64, shape (N,)
         ``Z_i``.
     z_mean : float
@@ -93,6 +96,7 @@ class FrictionalNetwork:
     n_particles: int
     n_edges: int
     include_sliding: bool
+    edges: np.ndarray
     degrees: np.ndarray
     z_mean: float
     z2_mean: float
@@ -211,7 +215,7 @@ def frictional_network(snapshot: Snapshot, include_sliding: bool = False) -> Fri
 
     n_triangles, per_particle = _triangles(indptr, indices)
     return FrictionalNetwork(
-        n_particles=n, n_edges=e, include_sliding=bool(include_sliding), degrees=degrees,
+        n_particles=n, n_edges=e, include_sliding=bool(include_sliding), edges=rows, degrees=degrees,
         z_mean=z, z2_mean=z2, z_net=z_net, rattler_fraction=n_rattlers / n,
         molloy_reed=mr.criterion, kappa=mr.kappa, molloy_reed_s=mr.s,
         n_clusters=n_clusters, cluster_of=labels, cluster_sizes=sizes, largest_cluster=largest,

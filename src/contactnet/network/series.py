@@ -40,6 +40,9 @@ class NetworkSeries:
         Per-configuration ``p``.
     molloy_reed_s_per_configuration : numpy.ndarray, shape (T,)
         Per-configuration s (inf past each configuration's threshold).
+    mean_finite_cluster_size : numpy.ndarray, shape (T,)
+        Per-configuration measured mean size of the finite clusters
+        (``FrictionalNetwork.mean_finite_cluster_size``).
     largest_wraps : numpy.ndarray of bool, shape (T, d)
         Whether each configuration's largest cluster wraps along each axis.
     n_triangles : numpy.ndarray of int64, shape (T,)
@@ -58,6 +61,15 @@ class NetworkSeries:
         ``molloy_reed > 0``: the mean-field (uncorrelated network) prediction.
     avg_largest_fraction : float
         ``<p>``, the measured mean largest-cluster fraction.
+    pooled_finite_cluster_size : float
+        Measured ``sum' s^2 / sum' s`` over the clusters of all
+        configurations except each configuration's largest: the measured
+        counterpart of ``molloy_reed_s`` (NaN when no configuration has a
+        second cluster).
+    size_distribution : tuple of two numpy.ndarray of int64
+        ``(sizes, counts)`` pooled over configurations: distinct cluster
+        sizes and the total number of clusters of each size (isolated
+        particles are clusters of size 1).
     wrap_probability : numpy.ndarray, shape (d,)
         Fraction of configurations whose largest cluster wraps along each axis:
         the measured percolation, to hold against ``giant_predicted``.
@@ -73,6 +85,7 @@ class NetworkSeries:
     z_net: np.ndarray
     largest_fraction: np.ndarray
     molloy_reed_s_per_configuration: np.ndarray
+    mean_finite_cluster_size: np.ndarray
     largest_wraps: np.ndarray
     n_triangles: np.ndarray
     triangle_fraction: np.ndarray
@@ -84,6 +97,8 @@ class NetworkSeries:
     molloy_reed_s: float
     giant_predicted: bool
     avg_largest_fraction: float
+    pooled_finite_cluster_size: float
+    size_distribution: tuple
     wrap_probability: np.ndarray
     include_sliding: bool
 
@@ -95,8 +110,8 @@ class NetworkSeries:
         return (f"{self.n_configurations} configurations; <Z> = {self.avg_z:.4g}, <Z^2> = {self.avg_z2:.4g}\n"
                 f"Molloy-Reed: <Z^2> - 2<Z> = {self.molloy_reed:.4g}, kappa = {self.kappa:.4g}, "
                 f"s = {self.molloy_reed_s:.4g} ({verdict})\n"
-                f"measured: <p> = {self.avg_largest_fraction:.4g}, largest cluster wraps in {wrap} "
-                f"of configurations")
+                f"measured: <p> = {self.avg_largest_fraction:.4g}, mean finite cluster size "
+                f"{self.pooled_finite_cluster_size:.4g}, largest cluster wraps in {wrap} of configurations")
 
 
 def network_series(items, include_sliding: bool = False) -> NetworkSeries:
@@ -150,6 +165,10 @@ def network_series(items, include_sliding: bool = False) -> NetworkSeries:
     (3, True)
     """
     rows = []
+    pooled_sizes = []
+    pooled_counts = []
+    finite_s2 = 0.0
+    finite_s = 0.0
     for k, item in enumerate(items):
         if isinstance(item, Snapshot):
             item = frictional_network(item, include_sliding)
@@ -164,7 +183,14 @@ def network_series(items, include_sliding: bool = False) -> NetworkSeries:
                                   name="items", index=k)
         rows.append((item.n_particles, item.time, item.strain, item.z_mean, item.z2_mean, item.z_net,
                      item.largest_fraction, item.largest_wraps, item.n_triangles, item.triangle_fraction,
-                     item.molloy_reed_s))
+                     item.molloy_reed_s, item.mean_finite_cluster_size))
+        sizes, counts = item.size_distribution
+        pooled_sizes.append(sizes)
+        pooled_counts.append(counts)
+        if len(sizes):
+            # drop one cluster of the largest size: this configuration's largest cluster
+            finite_s2 += float(np.dot(sizes.astype(np.float64) ** 2, counts)) - float(sizes[-1]) ** 2
+            finite_s += float(np.dot(sizes.astype(np.float64), counts)) - float(sizes[-1])
     if not rows:
         raise ValidationError("the series is empty; give at least one snapshot", name="items")
 
@@ -179,12 +205,18 @@ def network_series(items, include_sliding: bool = False) -> NetworkSeries:
     mr = molloy_reed(avg_z, avg_z2)
     wraps = np.array([r[7] for r in rows], dtype=bool)
     defined = z_net[~np.isnan(z_net)]
+    all_sizes = np.concatenate(pooled_sizes)
+    distinct, inverse = np.unique(all_sizes, return_inverse=True)
+    totals = np.bincount(inverse, weights=np.concatenate(pooled_counts), minlength=len(distinct))
     return NetworkSeries(
         n_configurations=len(rows), n_particles=np.array([r[0] for r in rows], np.int64),
         time=column(1), strain=column(2), z_mean=z, z2_mean=z2, z_net=z_net, largest_fraction=column(6),
-        molloy_reed_s_per_configuration=column(10), largest_wraps=wraps,
+        molloy_reed_s_per_configuration=column(10), mean_finite_cluster_size=column(11), largest_wraps=wraps,
         n_triangles=np.array([r[8] for r in rows], np.int64), triangle_fraction=column(9),
         avg_z=avg_z, avg_z2=avg_z2, avg_z_net=float(defined.mean()) if len(defined) else math.nan,
         molloy_reed=mr.criterion, kappa=mr.kappa, molloy_reed_s=mr.s, giant_predicted=bool(mr.criterion > 0),
-        avg_largest_fraction=float(column(6).mean()), wrap_probability=wraps.mean(axis=0),
+        avg_largest_fraction=float(column(6).mean()),
+        pooled_finite_cluster_size=finite_s2 / finite_s if finite_s > 0 else math.nan,
+        size_distribution=(distinct.astype(np.int64), np.rint(totals).astype(np.int64)),
+        wrap_probability=wraps.mean(axis=0),
         include_sliding=bool(include_sliding))
