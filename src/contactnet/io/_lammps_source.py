@@ -1,0 +1,243 @@
+"""Streaming byte source for LAMMPS text dumps: decompression, block buffer, line accounting.
+
+One :class:`ByteSource` wraps one file.  It keeps a ``uint8`` buffer of whole
+lines (refilled in large blocks), the number of the line at the read
+position, and hands rows to the numba kernels of
+:mod:`contactnet.io._lammps_kernels`.  Memory is bounded by the block size
+plus the longest line, independent of the file size.
+"""
+
+from __future__ import annotations
+
+import bz2
+import gzip
+import lzma
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import FormatError, MissingDependencyError
+from . import _lammps_kernels as K
+
+__all__ = ["ByteSource", "open_binary", "Truncated"]
+
+_MAGIC = {
+    b"\x1f\x8b": "gzip",
+    b"BZh": "bz2",
+    b"\xfd7zXZ\x00": "xz",
+    b"\x28\xb5\x2f\xfd": "zstd",
+}
+_SUFFIX = {".gz": "gzip", ".gzip": "gzip", ".bz2": "bz2", ".xz": "xz", ".zst": "zstd", ".zstd": "zstd"}
+
+
+class Truncated(Exception):
+    """Internal: the file ended inside a frame (``line`` = last line of the file)."""
+
+    def __init__(self, message, line):
+        super().__init__(message)
+        self.message = message
+        self.line = line
+
+
+def _sniff(path: Path) -> str:
+    with open(path, "rb") as fh:
+        head = fh.read(6)
+    for magic, kind in _MAGIC.items():
+        if head.startswith(magic):
+            return kind
+    return "plain"
+
+
+def open_binary(path):
+    """Open ``path`` for binary reading, decompressing gzip/bz2/xz/zstd.
+
+    The compression is recognised by the magic bytes at the start of the
+    file; a compression suffix (``.gz``, ``.bz2``, ``.xz``, ``.zst``) on a
+    file whose bytes are not compressed that way is an error, since it
+    means the file is not what its name says.
+
+    Returns
+    -------
+    file object, str
+        A binary file object with ``readinto``, and the compression name
+        (``"plain"``, ``"gzip"``, ``"bz2"``, ``"xz"`` or ``"zstd"``).
+    """
+    path = Path(os.fspath(path))
+    kind = _sniff(path)
+    by_suffix = _SUFFIX.get(path.suffix.lower())
+    if by_suffix is not None and by_suffix != kind:
+        raise FormatError(f"the name ends in '{path.suffix}' (expected {by_suffix} data) but the file's first bytes "
+                          f"are {'not compressed' if kind == 'plain' else kind + ' data'}", path, 1)
+    if kind == "gzip":
+        return gzip.open(path, "rb"), kind
+    if kind == "bz2":
+        return bz2.open(path, "rb"), kind
+    if kind == "xz":
+        return lzma.open(path, "rb"), kind
+    if kind == "zstd":
+        try:
+            import zstandard
+        except ImportError as exc:  # pragma: no cover - depends on environment
+            raise MissingDependencyError("zstandard", "reading zstd-compressed LAMMPS dumps") from exc
+        return zstandard.ZstdDecompressor().stream_reader(open(path, "rb"), closefd=True), kind
+    return open(path, "rb", buffering=0), kind
+
+
+class ByteSource:
+    """Buffered line-oriented access to a (possibly compressed) text file.
+
+    Attributes
+    ----------
+    path : str
+    line : int
+        1-based number of the line that starts at the read position.
+    """
+
+    def __init__(self, path, block_size: int = 1 << 23):
+        self.path = str(path)
+        self.fh, self.compression = open_binary(path)
+        self.block = int(block_size)
+        self.buf = np.empty(self.block + 1, dtype=np.uint8)
+        self.pos = 0          # read position
+        self.end = 0          # bytes of valid data in buf
+        self.limit = 0        # end of the last complete line in buf (or end at EOF)
+        self.eof = False
+        self.line = 1
+
+    # ------------------------------------------------------------------
+    def close(self):
+        try:
+            self.fh.close()
+        except Exception:  # pragma: no cover - closing never matters for correctness
+            pass
+
+    def _read_more(self) -> bool:
+        """Move unread bytes to the front and read another block; False at EOF."""
+        if self.eof:
+            return False
+        keep = self.end - self.pos
+        if self.pos > 0:
+            shift = self.pos
+            self.buf[:keep] = self.buf[shift:self.end]
+            self.pos = 0
+            self.end = keep
+            self.limit = max(self.limit - shift, 0)
+        if self.end + self.block > self.buf.shape[0] - 1:
+            grown = np.empty(max(2 * self.buf.shape[0], self.end + self.block + 1), dtype=np.uint8)
+            grown[:self.end] = self.buf[:self.end]
+            self.buf = grown
+        view = memoryview(self.buf)[self.end:self.end + self.block]
+        try:
+            n = self.fh.readinto(view)
+        except EOFError:
+            # a compressed stream cut short: what was decompressed is kept
+            n = 0
+        except OSError as exc:
+            raise FormatError(f"cannot decompress ({self.compression}): {exc}", self.path, self.line) from None
+        if not n:
+            self.eof = True
+            self.limit = self.end
+            return self.end > self.pos
+        old_end = self.end
+        self.end += n
+        nl = K.last_newline(self.buf, old_end, self.end)
+        if nl >= 0:
+            self.limit = nl + 1
+        # else: no complete new line yet; limit stays and the caller asks again
+        return True
+
+    def _ensure(self) -> bool:
+        """Make sure at least one complete line (or the EOF tail) is buffered."""
+        while self.pos >= self.limit:
+            if not self._read_more():
+                return self.pos < self.end
+        return True
+
+    def at_eof(self) -> bool:
+        return not self._ensure()
+
+    def readline(self):
+        """The next line without its newline (bytes), or None at the end of the file.
+
+        A last line without a newline is returned with ``complete=False``.
+
+        Returns
+        -------
+        bytes or None, bool
+        """
+        if not self._ensure():
+            return None, True
+        k = K.find_newline(self.buf, self.pos, self.limit)
+        if k < 0:  # EOF tail without newline
+            text = self.buf[self.pos:self.end].tobytes()
+            self.pos = self.end
+            self.limit = self.end
+            return text, False
+        text = self.buf[self.pos:k].tobytes()
+        self.pos = k + 1
+        self.line += 1
+        return text, True
+
+    def skip_lines(self, n: int) -> int:
+        """Skip ``n`` lines; returns how many were skipped (fewer only at EOF)."""
+        done = 0
+        while done < n:
+            if not self._ensure():
+                break
+            pos, count = K.skip_lines(self.buf, self.pos, self.limit, n - done)
+            self.pos = pos
+            done += count
+            self.line += count
+            if count == 0 and self.eof:
+                # tail without newline counts as a (partial) line
+                self.pos = self.end
+                break
+        return done
+
+    # ------------------------------------------------------------------
+    def parse_rows(self, n_rows, kind, offset, stride, fout, iout):
+        """Parse ``n_rows`` table rows into ``fout``/``iout``.
+
+        Returns ``(status, row, col, pos_line_text)``: status ``K.OK`` when every
+        row was read; otherwise the failing row and column, and the text of
+        the offending line for the error message.  Tokens the kernel parsed
+        approximately are re-parsed exactly with ``float``.
+        """
+        slow = np.empty((4096, 3), dtype=np.int64)
+        n_slow = 0
+        row = 0
+        first_line = self.line
+        while True:
+            if self.pos >= self.limit and not self._ensure():
+                self.line = first_line + row
+                return K.TRUNCATED, row, 0, b""
+            status, pos, row_next, col, n_slow = K.parse_rows(
+                self.buf, self.pos, self.limit, self.eof, row, n_rows, kind, offset, stride, fout, iout, slow, n_slow)
+            if n_slow:
+                self._fix_slow(slow, n_slow, fout)
+                n_slow = 0
+            if status in (K.OK, K.NEED_MORE, K.SLOW_FULL):
+                self.pos = pos
+                row = row_next
+                if status == K.OK:
+                    self.line = first_line + row
+                    return K.OK, row, 0, b""
+                if status == K.NEED_MORE and not self._read_more() and self.pos >= self.end:
+                    self.line = first_line + row
+                    return K.TRUNCATED, row, 0, b""
+                continue
+            # an error: report the line text
+            self.line = first_line + row_next
+            line_start = pos
+            while line_start > 0 and self.buf[line_start - 1] != 10:
+                line_start -= 1
+            k = K.find_newline(self.buf, pos, self.end)
+            text = self.buf[line_start:(k if k >= 0 else self.end)].tobytes()
+            self.pos = pos
+            return status, row_next, col, text
+
+    def _fix_slow(self, slow, n, fout):
+        for s in range(n):
+            start, length, idx = slow[s]
+            fout[idx] = float(self.buf[start:start + length].tobytes())
