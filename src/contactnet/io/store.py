@@ -1,0 +1,1068 @@
+"""The HDF5 snapshot store: one ``.h5`` file of frames, time series, results and metadata.
+
+A :class:`SnapshotStore` holds a sequence of :class:`contactnet.Snapshot`
+frames (any number of particles and contacts per frame), named tables of
+per-step time series and analysis results, and JSON run metadata.  It is
+written by the simulators and the readers' converters and read lazily by the
+analyses: ``store[k]`` reads frame ``k`` and nothing else.
+
+On-disk layout (schema 1)
+-------------------------
+::
+
+    /                      attrs: format, schema_version, contactnet_version
+    /_commit               uint8 (2, 16384), contiguous: two commit slots
+    /_log                  uint8 (L,): append-only JSON catalog versions
+    /frames/index/<name>   per-frame arrays (F, ...), unfiltered chunks:
+                           n_particles, n_contacts (-1: no contact list),
+                           particle_start, contact_start, time, timestep,
+                           strain, scalar_flags, box_lengths (F, d),
+                           box_periodic (F, d), box_tilt (F, 3) = (xy, xz, yz),
+                           box_origin (F, d)
+    /frames/particles/fNNNN  ragged per-particle data (rows, ...), gzip+shuffle
+    /frames/contacts/fNNNN   ragged per-contact data (rows, ...), gzip+shuffle
+    /frames/present/fNNNN    int8 (F,): 1 where frame k holds field NNNN
+    /tables/tNNNN/cNNNN      table columns (rows,)
+
+The catalog (a JSON document, the current version located by the commit
+record) names every field (kind, name, property key, dtype, trailing shape,
+dataset path), every table and its columns, and the user metadata.  Frame
+``k``'s particle rows are ``particle_start[k] : particle_start[k] + n_particles[k]``
+in every particle dataset that holds the frame.
+
+Crash safety
+------------
+A writer killed with SIGKILL at any moment leaves a file that opens and holds
+every frame whose :meth:`SnapshotStore.append` had returned.  The design:
+
+1. *Commit record.*  Readers see only what the commit record says:
+   ``frames``, the next particle and contact rows, the catalog version and
+   each table's row count.  An append writes its data, flushes HDF5
+   (``H5Fflush``: every dirty chunk and metadata entry reaches the OS), then
+   writes the new record into the older of two slots (generation number +
+   CRC32, so a torn write leaves the other slot valid), then flushes again.
+   Data beyond the committed counts are ignored.
+2. *Write-once data.*  Each frame's ragged rows start on a chunk boundary,
+   so the compressed chunks of a committed frame are never rewritten (a
+   rewrite of a compressed chunk moves it).  Per-frame index arrays and
+   time-series columns are unfiltered; their chunks are rewritten in place
+   with the old rows' bytes unchanged.
+3. *No reuse of freed space.*  Files are created with HDF5's file-space
+   strategy ``"none"``: space freed in a session is never handed out again,
+   so nothing written after the last commit can overwrite bytes that the
+   committed metadata still points to.
+4. *Catalog versions are appended, never edited*, so a new field, table or
+   metadata change becomes visible atomically with the commit that names it.
+5. *Reopening.*  HDF5 (superblock version 3) marks a file open-for-write and
+   refuses to reopen it after a crash until the flag is cleared.  Mode
+   ``"r"`` reads such a file through a read-only overlay that presents a
+   superblock with the flag cleared (the file on disk is not changed); mode
+   ``"a"`` rebuilds the committed content into a fresh file and atomically
+   replaces the damaged one (a :class:`~contactnet.errors.TruncatedFileWarning`
+   says how many frames were kept).  A file still held by a live writer (HDF5's
+   ``flock``) is refused with a clear error.
+
+What stays exposed: HDF5 rewrites its own metadata entries (object headers,
+chunk-index blocks) in place; a kill that tears one of those writes across
+a page boundary can still make a dataset unreadable.  Steps 2-4 keep such
+rewrites to a few per append, and the SIGKILL test in
+``tests/io/test_store_crash.py`` checks hundreds of random kill points.
+"""
+
+from __future__ import annotations
+
+import copy
+import fcntl
+import json
+import math
+import os
+import tempfile
+import time as _time
+import warnings
+from collections.abc import MutableMapping
+from typing import Iterator
+
+import numpy as np
+
+from ..box import Box
+from ..errors import FormatError, SchemaError, TruncatedFileWarning, ValidationError
+from ..snapshot import Contacts, Snapshot
+from ._store_recovery import (COMMIT_SLOT_BYTES, PatchedSuperblockFile, decode_commit, encode_commit,
+                              superblock_info)
+
+__all__ = ["SnapshotStore", "SCHEMA_VERSION"]
+
+#: Version of the on-disk layout written by this module.
+SCHEMA_VERSION = 1
+_FORMAT = "contactnet.SnapshotStore"
+_LIBVER = ("v110", "v110")
+_INDEX_CHUNK = 256
+_TABLE_CHUNK = 1024
+_LOG_CHUNK = 4096
+_COMPRESSION = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+
+# (name, dtype, per-frame trailing shape builder)
+_SCALAR_FLAGS = {"time": 1, "timestep": 2, "strain": 4}
+_PARTICLE_FIELDS = ("positions", "radii", "species", "velocities", "angular_velocities", "ids")
+_CONTACT_FIELDS = ("i", "j", "state", "normal_force", "tangential_force", "branch", "lubrication_force",
+                   "repulsive_force")
+_REQUIRED = {("particle", "positions"), ("particle", "radii"), ("contact", "i"), ("contact", "j")}
+
+
+def _version() -> str:
+    from .. import __version__
+    return __version__
+
+
+def _json_default(obj):
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    raise TypeError(f"value of type {type(obj).__name__} is not JSON-serialisable")
+
+
+def _to_json_value(value, name):
+    try:
+        return json.loads(json.dumps(value, default=_json_default, allow_nan=True))
+    except (TypeError, ValueError) as exc:
+        raise ValidationError(f"metadata {name!r} must be JSON-serialisable ({exc})", name=name) from None
+
+
+def _push(buf: np.ndarray, k: int, value) -> np.ndarray:
+    """Set row ``k`` of a capacity-doubling buffer (rows beyond the store's length are junk)."""
+    if buf.shape[0] <= k:
+        new = np.zeros((max(k + 1, 2 * buf.shape[0], 16), *buf.shape[1:]), dtype=buf.dtype)
+        new[:buf.shape[0]] = buf
+        buf = new
+    buf[k] = value
+    return buf
+
+
+def _next_pow2(n: int) -> int:
+    return 1 << max(0, int(n - 1).bit_length())
+
+
+class _Metadata(MutableMapping):
+    """Dict-like view of a store's run metadata; writes go through to the file."""
+
+    def __init__(self, store: "SnapshotStore"):
+        self._store = store
+
+    def _data(self) -> dict:
+        return self._store._catalog["metadata"]
+
+    def __getitem__(self, key):
+        return copy.deepcopy(self._data()[key])
+
+    def __iter__(self):
+        return iter(list(self._data()))
+
+    def __len__(self):
+        return len(self._data())
+
+    def __setitem__(self, key, value):
+        self._store.set_metadata({key: value})
+
+    def __delitem__(self, key):
+        if key not in self._data():
+            raise KeyError(key)
+        self._store._change_metadata({}, delete=(key,))
+
+    def update(self, *args, **kwargs):
+        self._store.set_metadata(dict(*args, **kwargs))
+
+    def __repr__(self):
+        return f"StoreMetadata({self._data()!r})"
+
+    def to_dict(self) -> dict:
+        """A deep copy of the metadata as a plain dict."""
+        return copy.deepcopy(self._data())
+
+
+class SnapshotStore:
+    """A crash-safe HDF5 file of snapshots, tables and run metadata.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The ``.h5`` file.
+    mode : {"r", "w", "a", "x"}
+        ``"r"`` read only (the file must exist); ``"w"`` create, replacing an
+        existing file; ``"x"`` create, failing if the file exists; ``"a"``
+        append to an existing store (created when missing).
+    chunk_rows : int, optional
+        Rows per HDF5 chunk of the per-particle datasets (the per-contact
+        datasets use twice as many).  Default: the first frame's particle
+        count rounded up to a power of two, clipped to [128, 16384].
+    commit_interval : float
+        Seconds between automatic commits of rows added with
+        :meth:`append_row` (frames are committed by every :meth:`append`).
+
+    Raises
+    ------
+    FormatError
+        The file is not a contactnet store, or it is damaged beyond the
+        recovery described in the module docstring.
+    SchemaError
+        The file was written with a newer store schema.
+    ValidationError
+        Bad mode, or mode ``"x"`` on an existing file.
+
+    Examples
+    --------
+    >>> import numpy as np, contactnet as cn, tempfile, os
+    >>> path = os.path.join(tempfile.mkdtemp(), "run.h5")
+    >>> snap = cn.Snapshot(np.array([[0.0, 0.0], [2.0, 0.0]]), [1.0, 1.0], cn.Box([10.0, 10.0]))
+    >>> with SnapshotStore(path, "w") as store:
+    ...     store.metadata["units"] = "a_s"
+    ...     store.append(snap)
+    ...     store.append_row("timeseries", {"strain": 0.0, "eta_r": 12.5})
+    0
+    >>> with SnapshotStore(path) as store:
+    ...     len(store), store[0].n_particles, store.table("timeseries")["eta_r"].tolist()
+    (1, 2, [12.5])
+
+    Notes
+    -----
+    Appending a frame costs O(N + N_c) plus two HDF5 flushes; reading frame k
+    reads only that frame's chunks.  The per-frame index (a few numbers per
+    frame) is held in memory.
+    """
+
+    def __init__(self, path, mode: str = "r", *, chunk_rows: int | None = None, commit_interval: float = 1.0):
+        import h5py
+
+        self._h5py = h5py
+        if mode not in ("r", "w", "a", "x"):
+            raise ValidationError(f"mode must be 'r', 'w', 'a' or 'x' (got {mode!r})", name="mode")
+        self.path = os.fspath(path)
+        self.mode = mode
+        self._writable = mode != "r"
+        self._chunk_rows = None if chunk_rows is None else int(chunk_rows)
+        self.commit_interval = float(commit_interval)
+        self._file = None
+        self._overlay = None
+        self._datasets = {}
+        self._pending = {}
+        self._last_commit = _time.monotonic()
+        self._dirty = False
+        self._catalog_dirty = False
+        self.recovered = False
+        exists = os.path.exists(self.path)
+        if mode == "x" and exists:
+            raise ValidationError(f"{self.path} exists; use mode 'w' to replace it or 'a' to append to it",
+                                  name="path")
+        if mode == "r" and not exists:
+            raise FormatError("no such file", self.path)
+        if mode in ("w", "x") or (mode == "a" and not exists):
+            self._create()
+        elif mode == "a":
+            self._open_append()
+        else:
+            self._open_read()
+        self._load()
+
+    # ------------------------------------------------------------------
+    # opening
+    def _create(self):
+        h5py = self._h5py
+        folder = os.path.dirname(os.path.abspath(self.path))
+        fd, tmp = tempfile.mkstemp(prefix=".store-", suffix=".h5.tmp", dir=folder)
+        os.close(fd)
+        try:
+            with h5py.File(tmp, "w", libver=_LIBVER, fs_strategy="none", fs_persist=False) as f:
+                f.attrs["format"] = _FORMAT
+                f.attrs["schema_version"] = SCHEMA_VERSION
+                f.attrs["contactnet_version"] = _version()
+                f.create_dataset("_commit", data=np.zeros((2, COMMIT_SLOT_BYTES), dtype=np.uint8))
+                f.create_dataset("_log", shape=(0,), maxshape=(None,), dtype=np.uint8, chunks=(_LOG_CHUNK,))
+                for g in ("frames/index", "frames/particles", "frames/contacts", "frames/present", "tables"):
+                    f.create_group(g)
+                catalog = {"schema": SCHEMA_VERSION, "dim": None, "particle_chunk": None, "contact_chunk": None,
+                           "fields": [], "tables": {}, "next_id": 0,
+                           "metadata": {"contactnet_version": _version(), "schema_version": SCHEMA_VERSION}}
+                payload = np.frombuffer(json.dumps(catalog).encode(), dtype=np.uint8)
+                f["_log"].resize((payload.size,))
+                f["_log"][:] = payload
+                commit = {"gen": 1, "frames": 0, "prows": 0, "crows": 0, "log": [0, int(payload.size)],
+                          "tables": {}}
+                f["_commit"][1] = encode_commit(commit)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+            os.replace(tmp, self.path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        self._file = h5py.File(self.path, "r+", libver=_LIBVER)
+
+    def _superblock_flags(self) -> int:
+        with open(self.path, "rb") as fh:
+            head = fh.read(4096)
+        return superblock_info(head, self.path)["flags"]
+
+    def _writer_alive(self) -> bool:
+        fd = os.open(self.path, os.O_RDONLY)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except OSError:
+            return True
+        else:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            return False
+        finally:
+            os.close(fd)
+
+    def _check_not_live(self):
+        if self._writer_alive():
+            raise FormatError("the store is open for writing by another process; close the writer first",
+                              self.path)
+
+    def _open_read(self):
+        h5py = self._h5py
+        flags = self._superblock_flags()
+        try:
+            if flags:
+                self._check_not_live()
+                # The last writer was killed: read through a superblock overlay.
+                self._overlay = PatchedSuperblockFile(self.path)
+                self._file = h5py.File(self._overlay, "r")
+                self.recovered = True
+            else:
+                self._file = h5py.File(self.path, "r")
+        except OSError as exc:
+            raise FormatError(f"cannot open as HDF5 ({exc})", self.path) from None
+
+    def _open_append(self):
+        h5py = self._h5py
+        flags = self._superblock_flags()
+        if flags:
+            self._check_not_live()
+            self._rebuild()
+        self._check_format_file()
+        try:
+            self._file = h5py.File(self.path, "r+", libver=_LIBVER)
+        except OSError as exc:
+            raise FormatError(f"cannot open as HDF5 for appending ({exc})", self.path) from None
+
+    def _check_format_file(self):
+        h5py = self._h5py
+        try:
+            with h5py.File(self.path, "r") as f:
+                self._check_root(f)
+        except OSError as exc:
+            raise FormatError(f"cannot open as HDF5 ({exc})", self.path) from None
+
+    def _check_root(self, f):
+        fmt = f.attrs.get("format")
+        if isinstance(fmt, bytes):
+            fmt = fmt.decode()
+        if fmt != _FORMAT:
+            raise FormatError(f"not a contactnet snapshot store (root attribute 'format' is {fmt!r}, expected "
+                              f"{_FORMAT!r})", self.path)
+        version = int(f.attrs.get("schema_version", -1))
+        if version > SCHEMA_VERSION:
+            raise SchemaError(
+                f"written with store schema {version} (contactnet {f.attrs.get('contactnet_version', '?')}); this "
+                f"contactnet {_version()} reads schema <= {SCHEMA_VERSION}: upgrade contactnet to read it",
+                self.path)
+        if version < 1:
+            raise FormatError(f"invalid store schema version {version}", self.path)
+
+    def _rebuild(self):
+        """Copy the committed content of a crashed store into a fresh file and replace it."""
+        old = SnapshotStore(self.path, "r")
+        folder = os.path.dirname(os.path.abspath(self.path))
+        fd, tmp = tempfile.mkstemp(prefix=".rebuild-", suffix=".h5", dir=folder)
+        os.close(fd)
+        os.unlink(tmp)
+        try:
+            new = SnapshotStore(tmp, "x", chunk_rows=old._catalog.get("particle_chunk"))
+            with new:
+                new._catalog["metadata"] = copy.deepcopy(old._catalog["metadata"])
+                new._dirty = new._catalog_dirty = True
+                for snap in old:
+                    new.append(snap)
+                for name, spec in old._catalog["tables"].items():
+                    columns = old.table(name)
+                    if spec.get("appendable"):
+                        new._create_table(name, {c: columns[c].dtype for c in columns}, appendable=True)
+                        new._write_table_rows(name, columns)
+                    else:
+                        new.write_table(name, columns)
+                new.flush()
+            n = len(old)
+            old.close()
+            os.replace(tmp, self.path)
+        except BaseException:
+            old.close()
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        self.recovered = True
+        warnings.warn(f"{self.path}: the last writer did not close the store; rebuilt it with its {n} committed "
+                      f"frames", TruncatedFileWarning, stacklevel=4)
+
+    def _load(self):
+        f = self._file
+        self._check_root(f)
+        slots = f["_commit"][()]
+        records = [r for r in (decode_commit(slots[0]), decode_commit(slots[1])) if r is not None]
+        if not records:
+            raise FormatError("no valid commit record (the file was not written by a finished store creation)",
+                              self.path)
+        self._commit = max(records, key=lambda r: r["gen"])
+        start, length = self._commit["log"]
+        try:
+            raw = f["_log"][start:start + length].tobytes()
+            self._catalog = json.loads(raw)
+        except (ValueError, OSError) as exc:
+            raise FormatError(f"catalog at log bytes {start}..{start + length} is unreadable ({exc})",
+                              self.path) from None
+        if int(self._catalog.get("schema", 0)) > SCHEMA_VERSION:
+            raise SchemaError(f"catalog schema {self._catalog['schema']} is newer than {SCHEMA_VERSION}; "
+                              f"upgrade contactnet", self.path)
+        n = self._commit["frames"]
+        self._index = {}
+        self._capacity = n
+        if self._catalog["dim"] is not None:
+            for name in f["frames/index"]:
+                self._index[name] = np.array(f["frames/index"][name][:n])
+        self._presence = {}
+        for field in self._catalog["fields"]:
+            if field.get("presence"):
+                self._presence[field["id"]] = np.array(f[field["presence"]][:n], dtype=np.int8)
+        self._table_rows = dict(self._commit["tables"])
+        self.metadata = _Metadata(self)
+
+    # ------------------------------------------------------------------
+    # basic protocol
+    def __len__(self) -> int:
+        return int(self._commit["frames"])
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __repr__(self):
+        state = "closed" if self._file is None else self.mode
+        return f"SnapshotStore({self.path!r}, {state}, frames={len(self)}, tables={self.tables()})"
+
+    def __iter__(self) -> Iterator[Snapshot]:
+        for k in range(len(self)):
+            yield self[k]
+
+    def __getitem__(self, key):
+        if isinstance(key, slice):
+            return [self._read_frame(k) for k in range(*key.indices(len(self)))]
+        try:
+            k = int(key)
+        except TypeError:
+            raise ValidationError(f"store index must be an int or a slice (got {type(key).__name__})",
+                                  name="key") from None
+        n = len(self)
+        if k < 0:
+            k += n
+        if not 0 <= k < n:
+            raise IndexError(f"frame {key} out of range for a store of {n} frames")
+        return self._read_frame(k)
+
+    @property
+    def dim(self) -> int | None:
+        """Spatial dimension of the frames (``None`` before the first frame)."""
+        return self._catalog["dim"]
+
+    @property
+    def schema_version(self) -> int:
+        """Store schema of the file."""
+        return int(self._file.attrs["schema_version"])
+
+    @property
+    def contactnet_version(self) -> str:
+        """contactnet version that created the file."""
+        v = self._file.attrs["contactnet_version"]
+        return v.decode() if isinstance(v, bytes) else str(v)
+
+    @property
+    def closed(self) -> bool:
+        return self._file is None
+
+    def _require_open(self):
+        if self._file is None:
+            raise ValidationError(f"the store {self.path} is closed", name="store")
+
+    def _require_writable(self):
+        self._require_open()
+        if not self._writable:
+            raise ValidationError(f"the store {self.path} is open read-only (mode 'r'); open it with mode 'a'",
+                                  name="mode")
+
+    def _ds(self, path):
+        ds = self._datasets.get(path)
+        if ds is None:
+            ds = self._datasets[path] = self._file[path]
+        return ds
+
+    # ------------------------------------------------------------------
+    # reading
+    def _read_frame(self, k: int) -> Snapshot:
+        self._require_open()
+        idx = {name: arr[k] for name, arr in self._index.items()}
+        n = int(idx["n_particles"])
+        nc = int(idx["n_contacts"])
+        p0 = int(idx["particle_start"])
+        c0 = int(idx["contact_start"])
+        d = self._catalog["dim"]
+        particle = {"properties": {}, "stresslets": {}}
+        contact = {"properties": {}}
+        for field in self._catalog["fields"]:
+            kind, name = field["kind"], field["name"]
+            if kind == "contact" and nc < 0:
+                continue
+            if field.get("presence") and not self._presence[field["id"]][k]:
+                continue
+            rows, start = (n, p0) if kind == "particle" else (nc, c0)
+            if rows:
+                data = self._ds(field["path"])[start:start + rows]
+            else:
+                data = np.empty((0, *field["shape"]), dtype=np.dtype(field["dtype"]))
+            target = particle if kind == "particle" else contact
+            if field.get("key") is not None:
+                target[name][field["key"]] = data
+            else:
+                target[name] = data
+        flags = int(idx["scalar_flags"])
+        lengths = idx["box_lengths"]
+        tilt = idx["box_tilt"]
+        box = Box(lengths, idx["box_periodic"].astype(bool), float(tilt[0]),
+                  tilt_xz=float(tilt[1]) if d == 3 else 0.0, tilt_yz=float(tilt[2]) if d == 3 else 0.0,
+                  origin=idx["box_origin"])
+        contacts = Contacts(**contact) if nc >= 0 else None
+        return Snapshot(box=box, contacts=contacts,
+                        time=float(idx["time"]) if flags & 1 else None,
+                        timestep=int(idx["timestep"]) if flags & 2 else None,
+                        strain=float(idx["strain"]) if flags & 4 else None, **particle)
+
+    def frame_info(self, k: int) -> dict:
+        """Per-frame scalars of frame ``k`` without reading its particles.
+
+        Returns a dict with ``n_particles``, ``n_contacts`` (-1 when the frame
+        has no contact list), ``time``, ``timestep``, ``strain`` (``None`` when
+        absent) and ``box_tilt``.
+        """
+        n = len(self)
+        k = int(k) + (n if int(k) < 0 else 0)
+        if not 0 <= k < n:
+            raise IndexError(f"frame {k} out of range for a store of {n} frames")
+        idx = {name: arr[k] for name, arr in self._index.items()}
+        flags = int(idx["scalar_flags"])
+        return {"n_particles": int(idx["n_particles"]), "n_contacts": int(idx["n_contacts"]),
+                "time": float(idx["time"]) if flags & 1 else None,
+                "timestep": int(idx["timestep"]) if flags & 2 else None,
+                "strain": float(idx["strain"]) if flags & 4 else None,
+                "box_tilt": float(idx["box_tilt"][0])}
+
+    # ------------------------------------------------------------------
+    # writing frames
+    def _new_id(self) -> int:
+        i = self._catalog["next_id"]
+        self._catalog["next_id"] = i + 1
+        return i
+
+    def _ensure_index(self, d: int):
+        if self._catalog["dim"] is not None:
+            if self._catalog["dim"] != d:
+                raise ValidationError(f"this store holds {self._catalog['dim']}D frames; got a {d}D snapshot",
+                                      name="snapshot")
+            return
+        g = self._file["frames/index"]
+        specs = {"n_particles": (np.int64, ()), "n_contacts": (np.int64, ()), "particle_start": (np.int64, ()),
+                 "contact_start": (np.int64, ()), "time": (np.float64, ()), "timestep": (np.int64, ()),
+                 "strain": (np.float64, ()), "scalar_flags": (np.uint8, ()), "box_lengths": (np.float64, (d,)),
+                 "box_periodic": (np.uint8, (d,)), "box_tilt": (np.float64, (3,)),
+                 "box_origin": (np.float64, (d,))}
+        for name, (dtype, tail) in specs.items():
+            if name not in g:
+                g.create_dataset(name, shape=(0, *tail), maxshape=(None, *tail), dtype=dtype,
+                                 chunks=(_INDEX_CHUNK, *tail))
+            self._index[name] = np.zeros((0, *tail), dtype=dtype)
+        self._catalog["dim"] = d
+        self._dirty = self._catalog_dirty = True
+
+    def _field_for(self, kind: str, name: str, key, arr: np.ndarray, n_rows_first: int) -> dict:
+        dtype = arr.dtype
+        if dtype.kind not in "biufc":
+            what = name if key is None else f"{name}[{key!r}]"
+            raise ValidationError(f"{kind} array {what!r} has dtype {dtype}; the store holds numeric and boolean "
+                                  f"arrays only", name=name)
+        tail = list(arr.shape[1:])
+        if any(s == 0 for s in tail):
+            raise ValidationError(f"{kind} array {name!r} has an empty trailing dimension {arr.shape}", name=name)
+        for field in self._catalog["fields"]:
+            if (field["kind"] == kind and field["name"] == name and field.get("key") == key
+                    and field["dtype"] == dtype.str and field["shape"] == tail):
+                return field
+        chunk_key = "particle_chunk" if kind == "particle" else "contact_chunk"
+        if self._catalog[chunk_key] is None:
+            if self._chunk_rows is not None:
+                rows = self._chunk_rows * (1 if kind == "particle" else 2)
+            else:
+                rows = min(16384, max(128, _next_pow2(n_rows_first)))
+            self._catalog[chunk_key] = int(rows)
+        chunk = self._catalog[chunk_key]
+        fid = self._new_id()
+        group = "particles" if kind == "particle" else "contacts"
+        path = f"/frames/{group}/f{fid:04d}"
+        extent = self._commit["prows"] if kind == "particle" else self._commit["crows"]
+        self._file.create_dataset(path, shape=(extent, *tail), maxshape=(None, *tail), dtype=dtype,
+                                  chunks=(chunk, *tail), **_COMPRESSION)
+        presence = None
+        if (kind, name) not in _REQUIRED:
+            presence = f"/frames/present/f{fid:04d}"
+            self._file.create_dataset(presence, shape=(self._capacity,), maxshape=(None,), dtype=np.int8,
+                                      chunks=(_INDEX_CHUNK,))
+            self._presence[fid] = np.zeros(len(self), dtype=np.int8)
+        field = {"id": fid, "kind": kind, "name": name, "key": key, "dtype": dtype.str, "shape": tail,
+                 "path": path, "presence": presence}
+        self._catalog["fields"].append(field)
+        self._dirty = self._catalog_dirty = True
+        return field
+
+    @staticmethod
+    def _snapshot_arrays(snap: Snapshot):
+        out = []
+        for name in _PARTICLE_FIELDS:
+            value = getattr(snap, name)
+            if value is not None:
+                out.append(("particle", name, None, np.ascontiguousarray(value)))
+        for key, value in snap.properties.items():
+            out.append(("particle", "properties", str(key), np.ascontiguousarray(value)))
+        for key, value in snap.stresslets.items():
+            out.append(("particle", "stresslets", str(key), np.ascontiguousarray(value)))
+        if snap.contacts is not None:
+            c = snap.contacts
+            for name in _CONTACT_FIELDS:
+                value = getattr(c, name)
+                if value is not None:
+                    out.append(("contact", name, None, np.ascontiguousarray(value)))
+            for key, value in c.properties.items():
+                out.append(("contact", "properties", str(key), np.ascontiguousarray(value)))
+        return out
+
+    @staticmethod
+    def _grow(ds, needed: int):
+        if ds.shape[0] < needed:
+            ds.resize((max(needed, 2 * ds.shape[0]), *ds.shape[1:]))
+
+    def append(self, snapshot: Snapshot) -> int:
+        """Append one frame and commit it.
+
+        Parameters
+        ----------
+        snapshot : Snapshot
+            Any number of particles and contacts; the dimension must match the
+            store's earlier frames.  Every field, property and stresslet is
+            stored with its dtype.
+
+        Returns
+        -------
+        int
+            The new frame's index.
+
+        Raises
+        ------
+        ValidationError
+            Not a Snapshot, a different dimension, a non-numeric property, or
+            a read-only store.
+
+        Notes
+        -----
+        When this returns, the frame survives a SIGKILL of the process.
+        """
+        self._require_writable()
+        if not isinstance(snapshot, Snapshot):
+            raise ValidationError(f"append() takes a contactnet.Snapshot (got {type(snapshot).__name__})",
+                                  name="snapshot")
+        d = snapshot.dim
+        self._ensure_index(d)
+        arrays = self._snapshot_arrays(snapshot)
+        n = snapshot.n_particles
+        nc = -1 if snapshot.contacts is None else len(snapshot.contacts)
+        fields = [(self._field_for(kind, name, key, arr, n if kind == "particle" else max(nc, 1)), arr)
+                  for kind, name, key, arr in arrays]
+        k = len(self)
+        p0, c0 = self._commit["prows"], self._commit["crows"]
+        pchunk = self._catalog["particle_chunk"] or 1
+        cchunk = self._catalog["contact_chunk"] or 1
+        p1 = p0 + math.ceil(n / pchunk) * pchunk
+        c1 = c0 + (math.ceil(nc / cchunk) * cchunk if nc > 0 else 0)
+        used = set()
+        for field, arr in fields:
+            ds = self._ds(field["path"])
+            start, end = (p0, p1) if field["kind"] == "particle" else (c0, c1)
+            self._grow(ds, end)
+            if arr.shape[0]:
+                ds[start:start + arr.shape[0]] = arr
+            used.add(field["id"])
+        # per-frame index and presence
+        box = snapshot.box
+        flags = ((snapshot.time is not None) * 1) | ((snapshot.timestep is not None) * 2) \
+            | ((snapshot.strain is not None) * 4)
+        row = {"n_particles": n, "n_contacts": nc, "particle_start": p0, "contact_start": c0,
+               "time": snapshot.time if snapshot.time is not None else 0.0,
+               "timestep": snapshot.timestep if snapshot.timestep is not None else 0,
+               "strain": snapshot.strain if snapshot.strain is not None else 0.0, "scalar_flags": flags,
+               "box_lengths": box.lengths, "box_periodic": box.periodic.astype(np.uint8),
+               "box_tilt": [box.tilt, box.tilt_xz, box.tilt_yz], "box_origin": box.origin}
+        self._capacity = max(self._capacity, k + 1)
+        for name, value in row.items():
+            ds = self._ds(f"/frames/index/{name}")
+            self._grow(ds, k + 1)
+            ds[k] = value
+            self._index[name] = _push(self._index[name], k, value)
+        for fid, pres in self._presence.items():
+            field = next(f for f in self._catalog["fields"] if f["id"] == fid)
+            value = 1 if fid in used else 0
+            ds = self._ds(field["presence"])
+            self._grow(ds, k + 1)
+            ds[k] = value
+            self._presence[fid] = _push(pres, k, value)
+        self._commit = dict(self._commit, frames=k + 1, prows=p1, crows=c1)
+        self._dirty = True
+        self._write_pending()
+        self._do_commit()
+        return k
+
+    # ------------------------------------------------------------------
+    # commit machinery
+    def _write_catalog(self):
+        payload = np.frombuffer(json.dumps(self._catalog, default=_json_default).encode(), dtype=np.uint8)
+        log = self._ds("/_log")
+        start = log.shape[0]
+        log.resize((start + payload.size,))
+        log[start:] = payload
+        self._commit = dict(self._commit, log=[int(start), int(payload.size)])
+
+    def _do_commit(self):
+        if not self._dirty:
+            return
+        if self._catalog_dirty:
+            self._write_catalog()
+        self._commit = dict(self._commit, gen=self._commit["gen"] + 1, tables=dict(self._table_rows))
+        self._file.flush()
+        self._ds("/_commit")[self._commit["gen"] % 2] = encode_commit(self._commit)
+        self._file.flush()
+        self._catalog_dirty = False
+        self._dirty = False
+        self._last_commit = _time.monotonic()
+
+    def flush(self) -> None:
+        """Write buffered table rows and commit everything appended so far."""
+        self._require_open()
+        if not self._writable:
+            return
+        self._write_pending()
+        self._do_commit()
+
+    def close(self) -> None:
+        """Commit, trim the datasets to their committed size and close the file."""
+        if self._file is None:
+            return
+        try:
+            if self._writable:
+                self.flush()
+                self._trim()
+        finally:
+            self._file.close()
+            self._file = None
+            self._datasets = {}
+            if self._overlay is not None:
+                self._overlay.close()
+                self._overlay = None
+
+    def _trim(self):
+        n = len(self)
+        for name in self._file["frames/index"]:
+            self._resize_to(f"/frames/index/{name}", n)
+        for field in self._catalog["fields"]:
+            rows = self._commit["prows"] if field["kind"] == "particle" else self._commit["crows"]
+            self._resize_to(field["path"], rows)
+            if field.get("presence"):
+                self._resize_to(field["presence"], n)
+        for name, spec in self._catalog["tables"].items():
+            for _, path in spec["columns"]:
+                self._resize_to(path, self._table_rows.get(name, 0))
+        self._file.flush()
+
+    def _resize_to(self, path, rows):
+        ds = self._ds(path)
+        if ds.shape[0] != rows:
+            ds.resize((rows, *ds.shape[1:]))
+
+    def truncate(self, n_frames: int, tables: dict | None = None) -> None:
+        """Drop frames (and table rows) beyond a checkpoint.
+
+        Parameters
+        ----------
+        n_frames : int
+            Frames to keep (``0 <= n_frames <= len(store)``).
+        tables : dict of str to int, optional
+            Rows to keep per table; tables not named keep all their rows.
+
+        Raises
+        ------
+        ValidationError
+            A count larger than what the store holds, an unknown table, or a
+            read-only store.
+        """
+        self._require_writable()
+        n_frames = int(n_frames)
+        if not 0 <= n_frames <= len(self):
+            raise ValidationError(f"n_frames must be in 0..{len(self)} (got {n_frames})", name="n_frames")
+        self._write_pending()
+        rows = dict(self._table_rows)
+        for name, keep in (tables or {}).items():
+            if name not in self._catalog["tables"]:
+                raise ValidationError(f"no table {name!r} in {self.path} (tables: {self.tables()})", name="tables")
+            keep = int(keep)
+            if not 0 <= keep <= rows.get(name, 0):
+                raise ValidationError(f"table {name!r} has {rows.get(name, 0)} rows; cannot keep {keep}",
+                                      name="tables")
+            rows[name] = keep
+        F = len(self)
+        if n_frames < F:
+            prows = int(self._index["particle_start"][n_frames])
+            crows = int(self._index["contact_start"][n_frames])
+        else:
+            prows, crows = self._commit["prows"], self._commit["crows"]
+        self._commit = dict(self._commit, frames=n_frames, prows=prows, crows=crows)
+        self._table_rows = rows
+        self._dirty = True
+        self._do_commit()
+        self._capacity = n_frames
+        self._trim()
+
+    # ------------------------------------------------------------------
+    # metadata
+    def set_metadata(self, values: dict | None = None, **kwargs) -> None:
+        """Add or replace run metadata entries (JSON-serialisable values) and commit.
+
+        Parameters
+        ----------
+        values : dict, optional
+            Entries to set; keyword arguments are added to it.
+
+        Raises
+        ------
+        ValidationError
+            A value that ``json`` cannot encode (numpy arrays and scalars are
+            converted to lists and numbers), a non-string key, or a read-only
+            store.
+        """
+        values = dict(values or {}, **kwargs)
+        self._change_metadata(values)
+
+    def _change_metadata(self, values: dict, delete=()):
+        self._require_writable()
+        clean = {}
+        for key, value in values.items():
+            if not isinstance(key, str):
+                raise ValidationError(f"metadata keys must be strings (got {key!r})", name="metadata")
+            clean[key] = _to_json_value(value, key)
+        meta = self._catalog["metadata"]
+        meta.update(clean)
+        for key in delete:
+            meta.pop(key, None)
+        self._dirty = self._catalog_dirty = True
+        self._do_commit()
+
+    # ------------------------------------------------------------------
+    # tables
+    def tables(self) -> list[str]:
+        """Names of the tables in the store."""
+        return sorted(set(self._catalog["tables"]) | set(self._pending))
+
+    def _create_table(self, name: str, dtypes: dict, appendable: bool):
+        tid = self._new_id()
+        group = f"/tables/t{tid:04d}"
+        self._file.create_group(group)
+        self._catalog["tables"][name] = {"path": group, "columns": [], "appendable": appendable}
+        self._table_rows[name] = 0
+        for col, dtype in dtypes.items():
+            self._add_column(name, col, np.dtype(dtype))
+        self._dirty = self._catalog_dirty = True
+
+    def _add_column(self, table: str, column: str, dtype: np.dtype, rows: int | None = None):
+        spec = self._catalog["tables"][table]
+        path = f"{spec['path']}/c{len(spec['columns']):04d}"
+        rows = self._table_rows.get(table, 0) if rows is None else rows
+        kwargs = {} if spec["appendable"] else _COMPRESSION
+        fill = np.nan if dtype.kind == "f" else 0
+        self._file.create_dataset(path, shape=(rows,), maxshape=(None,), dtype=dtype,
+                                  chunks=(_TABLE_CHUNK,), fillvalue=fill, **kwargs)
+        spec["columns"].append([column, path])
+        self._dirty = self._catalog_dirty = True
+
+    def append_row(self, table: str, row: dict) -> None:
+        """Append one row to a time-series table (created on first use).
+
+        Parameters
+        ----------
+        table : str
+            Table name, e.g. ``"timeseries"``.
+        row : dict of str to float
+            Column values.  A new column is added (earlier rows NaN); a column
+            missing from the row gets NaN.
+
+        Raises
+        ------
+        ValidationError
+            Non-numeric values, or a read-only store.
+
+        Notes
+        -----
+        Rows are buffered and committed at the next :meth:`append`,
+        :meth:`flush` or :meth:`close`, or after ``commit_interval`` seconds;
+        a kill loses at most the rows since the last commit.
+        """
+        self._require_writable()
+        if not isinstance(table, str) or not table:
+            raise ValidationError(f"table name must be a non-empty string (got {table!r})", name="table")
+        clean = {}
+        for key, value in dict(row).items():
+            try:
+                clean[str(key)] = float(value)
+            except (TypeError, ValueError):
+                raise ValidationError(f"table {table!r} column {key!r}: value {value!r} is not a number",
+                                      name=str(key)) from None
+        self._pending.setdefault(table, []).append(clean)
+        if len(self._pending[table]) >= 4096 or \
+                _time.monotonic() - self._last_commit > self.commit_interval:
+            self.flush()
+
+    def _write_pending(self):
+        for table, rows in list(self._pending.items()):
+            if not rows:
+                continue
+            keys = []
+            for r in rows:
+                for key in r:
+                    if key not in keys:
+                        keys.append(key)
+            columns = {key: np.array([r.get(key, np.nan) for r in rows], dtype=np.float64) for key in keys}
+            if table not in self._catalog["tables"]:
+                self._create_table(table, {key: np.float64 for key in keys}, appendable=True)
+            self._write_table_rows(table, columns, fill_missing=True)
+        self._pending = {}
+
+    def _write_table_rows(self, table: str, columns: dict, fill_missing: bool = False):
+        spec = self._catalog["tables"][table]
+        existing = dict((c, p) for c, p in spec["columns"])
+        n_new = len(next(iter(columns.values()))) if columns else 0
+        start = self._table_rows.get(table, 0)
+        for key, arr in columns.items():
+            if key not in existing:
+                if not fill_missing:
+                    raise ValidationError(f"table {table!r} has no column {key!r} (columns: {list(existing)})",
+                                          name=key)
+                self._add_column(table, key, np.dtype(np.float64), rows=start)
+                existing[key] = spec["columns"][-1][1]
+        for key, path in existing.items():
+            ds = self._ds(path)
+            if key in columns:
+                values = columns[key]
+                if values.dtype != ds.dtype:
+                    cast = values.astype(ds.dtype)
+                    if not np.array_equal(cast, values, equal_nan=ds.dtype.kind in "fc"):
+                        raise ValidationError(f"table {table!r} column {key!r} holds {ds.dtype}; the values "
+                                              f"given do not convert exactly", name=key)
+                    values = cast
+            elif ds.dtype.kind in "fc":
+                values = np.full(n_new, np.nan, dtype=ds.dtype)
+            else:
+                raise ValidationError(f"table {table!r}: integer column {key!r} is missing from the new rows",
+                                      name=key)
+            if ds.shape[0] < start + n_new:
+                ds.resize((max(start + n_new, min(2 * ds.shape[0], start + n_new + 65536)),))
+            if n_new:
+                ds[start:start + n_new] = values
+        self._table_rows[table] = start + n_new
+        self._dirty = True
+
+    def write_table(self, name: str, columns: dict, *, append: bool = False) -> None:
+        """Write an analysis table beside the frames and commit.
+
+        Parameters
+        ----------
+        name : str
+            Table name.
+        columns : dict of str to array_like, each shape (n_rows,)
+            Columns of equal length; any numeric or boolean dtype, kept exactly.
+        append : bool
+            False (default): replace a table of that name.  True: add the rows
+            to the existing table (same column names; values must convert to
+            the stored dtypes exactly); creates the table when missing.
+
+        Raises
+        ------
+        ValidationError
+            Columns of different lengths, non-numeric or multi-dimensional
+            columns, a column mismatch on append, or a read-only store.
+        """
+        self._require_writable()
+        if not isinstance(name, str) or not name:
+            raise ValidationError(f"table name must be a non-empty string (got {name!r})", name="name")
+        clean = {}
+        for key, value in dict(columns).items():
+            arr = np.ascontiguousarray(np.asarray(value))
+            if arr.ndim != 1 or arr.dtype.kind not in "biufc":
+                raise ValidationError(f"table {name!r} column {key!r} must be a 1-D numeric array (got shape "
+                                      f"{arr.shape}, dtype {arr.dtype})", name=str(key))
+            clean[str(key)] = arr
+        lengths = {k: len(v) for k, v in clean.items()}
+        if len(set(lengths.values())) > 1:
+            raise ValidationError(f"table {name!r} columns differ in length: {lengths}", name="columns")
+        self._write_pending()
+        if append and name in self._catalog["tables"]:
+            have = [c for c, _ in self._catalog["tables"][name]["columns"]]
+            if sorted(have) != sorted(clean):
+                raise ValidationError(f"table {name!r} has columns {have}; append() got {list(clean)}",
+                                      name="columns")
+        else:
+            self._pending.pop(name, None)
+            self._catalog["tables"].pop(name, None)
+            self._create_table(name, {k: v.dtype for k, v in clean.items()}, appendable=False)
+        self._write_table_rows(name, clean)
+        self._do_commit()
+
+    def table(self, name: str) -> dict:
+        """The columns of a table as a dict of 1-D numpy arrays (committed and buffered rows).
+
+        Raises
+        ------
+        ValidationError
+            No table of that name.
+        """
+        self._require_open()
+        if name not in self._catalog["tables"] and name not in self._pending:
+            raise ValidationError(f"no table {name!r} in {self.path} (tables: {self.tables()})", name="name")
+        out = {}
+        if name in self._catalog["tables"]:
+            rows = self._table_rows.get(name, 0)
+            for col, path in self._catalog["tables"][name]["columns"]:
+                out[col] = self._ds(path)[:rows]
+        pending = self._pending.get(name, [])
+        if pending:
+            n_old = len(next(iter(out.values()))) if out else 0
+            keys = list(out)
+            for r in pending:
+                keys += [k for k in r if k not in keys]
+            for key in keys:
+                old = out.get(key, np.full(n_old, np.nan))
+                new = np.array([r.get(key, np.nan) for r in pending], dtype=np.float64)
+                out[key] = np.concatenate([old.astype(np.result_type(old.dtype, np.float64)), new])
+        return out
