@@ -8,3 +8,5 @@ from .wyart_cates import (CriticalPoint, FlowCurve, Regime, SusceptibilityExpone
                           WyartCates)
 from .maron_pierce import MaronPierceFit, fit_maron_pierce, maron_pierce
 from .wyart_cates_fit import FrictionalFractionFit, WyartCatesFit, fit_frictional_fraction, fit_wyart_cates
+from .granular import GranularCriticalPoint, GranularFlowCurve, GranularPhaseDiagram
+from .hydro1d import HydroResult, linear_growth_rates, simulate_hydrodynamic_1d
