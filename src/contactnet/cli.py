@@ -1,0 +1,466 @@
+"""The ``contactnet`` command: a thin argparse layer over :mod:`contactnet.workflows`.
+
+Every subcommand maps its flags onto workflow calls a Python user can make
+directly; no analysis logic lives here.  Errors print one line
+(``contactnet: error: <file, frame: what is wrong>``) and exit with status 1;
+``--debug`` shows the traceback instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import textwrap
+from pathlib import Path
+
+from .errors import ConfigError, ContactnetError
+
+__all__ = ["main", "build_parser"]
+
+EXIT_ERROR = 1
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+
+
+class _Formatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    pass
+
+
+def _examples(*lines) -> str:
+    return "examples:\n" + "\n".join(f"  {line}" for line in lines)
+
+
+def _float_or_inf(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number or 'inf' (got {text!r})") from None
+    if math.isnan(value):
+        raise argparse.ArgumentTypeError("NaN is not a valid value")
+    return value
+
+
+def _float_list(text: str) -> list:
+    """``0.74,0.76`` or a range ``0.70:0.78:0.02`` (inclusive) or ``log:1:1000:7`` (log-spaced)."""
+    import numpy as np
+
+    try:
+        if text.startswith("log:"):
+            lo, hi, n = text[4:].split(":")
+            return [float(v) for v in np.logspace(np.log10(float(lo)), np.log10(float(hi)), int(n))]
+        if ":" in text:
+            lo, hi, step = (float(v) for v in text.split(":"))
+            n = int(round((hi - lo) / step)) + 1
+            return [round(lo + k * step, 12) for k in range(n)]
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"cannot read the list {text!r}; expected 'a,b,c', 'lo:hi:step' or "
+                                         f"'log:lo:hi:n'") from None
+
+
+def _common(parser):
+    g = parser.add_argument_group("output control")
+    g.add_argument("--quiet", "-q", action="store_true", default=argparse.SUPPRESS,
+                   help="no progress bars and no summary output")
+    g.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show the full traceback on errors")
+
+
+def _executor_args(parser):
+    g = parser.add_argument_group("where to run").add_mutually_exclusive_group()
+    g.add_argument("--workers", "-j", type=int, default=None,
+                   help="local worker processes (default: all cores; 1 runs in this process)")
+    g.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a running Dask distributed scheduler, e.g. tcp://10.0.0.5:8786")
+
+
+def _add_analysis_args(p):
+    g = p.add_argument_group("analysis")
+    g.add_argument("--mu", type=_float_or_inf, default=None,
+                   help="friction coefficient: contacts with forces but no state are classified by Coulomb "
+                        "(|f_t| >= mu f_n slides); 'inf' means nothing slides")
+    g.add_argument("--analyses", default=",".join(("rigidity", "network", "fabric", "stress")),
+                   help="comma-separated subset of rigidity,network,fabric,stress")
+    g.add_argument("--model", choices=("frictional", "central"), default="frictional",
+                   help="pebble game: frictional disks (3,3) or central-force bar-joint (2,3)")
+    g.add_argument("--include-sliding", action="store_true",
+                   help="count sliding contacts in the frictional network (SPEC.md section 3)")
+    g.add_argument("--contact-tol", type=float, default=None,
+                   help="detect contacts from geometry (gap < tol * smaller radius) when a frame has none")
+    g.add_argument("--species-radius", type=float, default=None,
+                   help="radius threshold splitting species small (below) / large when the input has none")
+    g.add_argument("--eta0", type=float, default=None,
+                   help="solvent viscosity: eta_r = sigma_xy/(eta0 rate) when the source gives a rate but no eta_r")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``contactnet`` command (all subcommands)."""
+    top = argparse.ArgumentParser(
+        prog="contactnet", formatter_class=_Formatter,
+        description="Rigidity, contact-network, fabric and stress analysis of dense granular and suspension "
+                    "snapshots, with a minimal 2D LF-DEM engine.",
+        epilog=_examples("contactnet analyze dump.atoms --contacts dump.pairs --columns MAP --mu 1 -o out.h5",
+                         "contactnet simulate --n 200 --phi 0.76 --stress 50 --strain 3 -o run.h5",
+                         "contactnet report out.h5", "contactnet info run.h5",
+                         "contactnet COMMAND --help   (options and examples of one command)"))
+    top.add_argument("--version", action="version", version=f"contactnet {_version()}")
+    top.add_argument("--quiet", "-q", action="store_true", help="no progress bars and no summary output")
+    top.add_argument("--debug", action="store_true", help="show the full traceback on errors")
+    sub = top.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    # --- analyze --------------------------------------------------------------
+    p = sub.add_parser(
+        "analyze", formatter_class=_Formatter, help="per-frame rigidity, network, fabric and stress of inputs",
+        description=textwrap.dedent("""\
+            Analyse every frame of the inputs: LAMMPS dumps (with an optional 'dump local' contact file),
+            LF-DEM par_*.dat files (int_*.dat found beside them) or contactnet HDF5 stores.  Globs and many
+            files are fine; each worker reads its own file, one frame at a time.
+
+            The table (one row per frame, one 1-D dataset per quantity) is written into OUT.h5 under the
+            group 'analysis/' (h5py.File(OUT)['analysis/m_rig']), plus CSV/Parquet on request, and a
+            summary over the series is printed (f_rig, var(m_rig), <Z>, <Z^2>, s, p, A, eta_r)."""),
+        epilog=_examples(
+            "contactnet analyze dump.atoms.gz --contacts dump.pairs.gz --mu 1 -o out.h5 \\",
+            "    --columns 'i=c_prop[1],j=c_prop[2],normal_force=c_pl[2],tangential_force=c_pl[6]:c_pl[8],"
+            "branch=c_pl[10]:c_pl[12]'",
+            "contactnet analyze 'runs/*/store.h5' -o all.h5 --csv all.csv --workers 8",
+            "contactnet analyze 'runs/*/store.h5' -o all.h5 --scheduler tcp://head-node:8786",
+            "contactnet analyze par_run.dat --frames 100::10 --analyses rigidity,network"))
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="input files or glob patterns (quote globs)")
+    p.add_argument("--contacts", nargs="+", default=None, metavar="FILE",
+                   help="LAMMPS 'dump local' contact file(s) (or LF-DEM int_*.dat), one per input")
+    p.add_argument("--columns", default=None, metavar="MAP",
+                   help="contact-file columns: comma-separated name=COLUMN, vectors as FIRST:LAST of "
+                        "consecutive columns (names: i, j, normal_force, tangential_force, branch, ...)")
+    p.add_argument("--kind", choices=("lammps", "lfdem", "store"), default=None,
+                   help="input format (default: detected from each file)")
+    p.add_argument("--frames", default=None, metavar="START:STOP:STEP", help="frames of each file to analyse")
+    p.add_argument("--strict", action="store_true", help="fail on a truncated last frame instead of warning")
+    p.add_argument("-o", "--output", default="analysis.h5", metavar="OUT.h5", help="HDF5 file for the table")
+    p.add_argument("--csv", default=None, metavar="PATH", help="also write the table as CSV")
+    p.add_argument("--parquet", default=None, metavar="PATH", help="also write the table as Parquet (pyarrow)")
+    _add_analysis_args(p)
+    _executor_args(p)
+    _common(p)
+    p.set_defaults(func=_cmd_analyze)
+
+    # --- simulate -------------------------------------------------------------
+    p = sub.add_parser(
+        "simulate", formatter_class=_Formatter, help="run the 2D LF-DEM engine into an HDF5 store",
+        description=textwrap.dedent("""\
+            Shear a bidisperse 2D suspension with contactnet's LF-DEM engine and write snapshots and the time
+            series into an HDF5 store.  Parameters come from a TOML file (a [simulation] table of
+            SimulationConfig fields and a [run] table with strain and output) and/or flags (flags win).
+            --resume continues an interrupted run from its last checkpoint."""),
+        epilog=_examples("contactnet simulate --n 400 --phi 0.76 --stress 50 --mu 1 --strain 5 -o run.h5",
+                         "contactnet simulate --config run.toml",
+                         "contactnet simulate --config run.toml --resume"))
+    p.add_argument("--config", default=None, metavar="run.toml", help="TOML file with the run parameters")
+    p.add_argument("--n", "--n-particles", dest="n_particles", type=int, default=None, help="number of disks")
+    p.add_argument("--phi", type=float, default=None, help="area fraction")
+    p.add_argument("--stress", type=float, default=None, help="imposed shear stress (units of sigma_0)")
+    p.add_argument("--rate", type=float, default=None, help="imposed shear rate (instead of --stress)")
+    p.add_argument("--mu", type=_float_or_inf, default=None, help="friction coefficient ('inf' allowed)")
+    p.add_argument("--size-ratio", type=float, default=None, help="large/small radius ratio")
+    p.add_argument("--small-fraction", dest="small_area_fraction", type=float, default=None,
+                   help="area fraction of small particles among all")
+    p.add_argument("--repulsion", choices=("critical_load", "electrostatic"), default=None)
+    p.add_argument("--kn", type=float, default=None, help="normal contact stiffness (LF-DEM units)")
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--strain", type=float, default=None, help="strain units to run")
+    p.add_argument("-o", "--output", default=None, metavar="STORE.h5", help="HDF5 store (default run.h5)")
+    p.add_argument("--resume", action="store_true", help="continue the run in the existing store")
+    _common(p)
+    p.set_defaults(func=_cmd_simulate)
+
+    # --- sweep ----------------------------------------------------------------
+    p = sub.add_parser(
+        "sweep", formatter_class=_Formatter, help="grid of simulations (phi x stress) and their flow curve",
+        description=textwrap.dedent("""\
+            Run one simulation per (phi, stress) pair, each a task (local processes or a Dask cluster),
+            analyse each run, and gather one flow-curve table (phi, stress, eta_r, rate, f_rig, Z_net, ...)
+            into OUTDIR/flow_curve.csv and OUTDIR/flow_curve.h5.  Finished runs are skipped on re-run."""),
+        epilog=_examples("contactnet sweep --phi 0.74,0.76,0.78 --stress log:1:100:5 --n 200 --strain 4 "
+                         "--outdir sweep/ --workers 2",
+                         "contactnet sweep --phi 0.70:0.78:0.02 --stress 10,100 --outdir s/ "
+                         "--scheduler tcp://head:8786"))
+    p.add_argument("--phi", type=_float_list, required=True, help="area fractions: a,b,c or lo:hi:step")
+    p.add_argument("--stress", type=_float_list, required=True, help="stresses: a,b,c, lo:hi:step or log:lo:hi:n")
+    p.add_argument("--outdir", default="sweep", help="directory of the runs and the flow-curve table")
+    p.add_argument("--config", default=None, metavar="run.toml", help="TOML with the other simulation parameters")
+    p.add_argument("--n", "--n-particles", dest="n_particles", type=int, default=None)
+    p.add_argument("--mu", type=_float_or_inf, default=None)
+    p.add_argument("--strain", type=float, default=None, help="strain units per run")
+    p.add_argument("--transient", type=float, default=None,
+                   help="strain discarded before averaging (default: half the run)")
+    p.add_argument("--seed", type=int, default=None)
+    _executor_args(p)
+    _common(p)
+    p.set_defaults(func=_cmd_sweep)
+
+    # --- plot -----------------------------------------------------------------
+    p = sub.add_parser(
+        "plot", formatter_class=_Formatter, help="figures: snapshot, rose, mrig, timeseries, flow, correlation",
+        description=textwrap.dedent("""\
+            Draw one figure kind from a file:
+              snapshot     a frame of a store/LAMMPS/LF-DEM input, rigid clusters and force-weighted contacts
+              rose         g(theta) per species pair of a frame
+              mrig         P(m_rig) from an analysis table (OUT.h5 of 'analyze')
+              timeseries   eta_r, rate, Z_net, m_rig against strain from an analysis table
+              flow         flow curves of a sweep's flow_curve.h5 with the Wyart-Cates fit
+              correlation  S(r) and the susceptibility over the frames of a store"""),
+        epilog=_examples("contactnet plot snapshot run.h5 --frame -1 -o snap.png",
+                         "contactnet plot mrig out.h5 -o pmrig.png",
+                         "contactnet plot flow sweep/flow_curve.h5 -o flow.png"))
+    p.add_argument("kind", choices=("snapshot", "rose", "mrig", "timeseries", "flow", "correlation"))
+    p.add_argument("input", help="input file")
+    p.add_argument("-o", "--output", default=None, help="image file (png, pdf, svg); default KIND.png")
+    p.add_argument("--frame", type=int, default=-1, help="frame to draw (snapshot, rose); negative from the end")
+    p.add_argument("--contacts", default=None, help="LAMMPS contact file for snapshot/rose")
+    p.add_argument("--columns", default=None, help="LAMMPS column map (see 'analyze --help')")
+    p.add_argument("--mu", type=_float_or_inf, default=None)
+    p.add_argument("--dpi", type=int, default=120)
+    _common(p)
+    p.set_defaults(func=_cmd_plot)
+
+    # --- report ---------------------------------------------------------------
+    p = sub.add_parser(
+        "report", formatter_class=_Formatter, help="one-page HTML report of an analysis",
+        description="A self-contained HTML page: the summary, the figures (embedded PNGs) and the columns. "
+                    "When the file is also a store, its last frame is pictured.",
+        epilog=_examples("contactnet report out.h5", "contactnet report run.h5 -o run_report.html"))
+    p.add_argument("table", metavar="OUT.h5", help="HDF5 file with an analysis/ table")
+    p.add_argument("-o", "--output", default=None, help="HTML file (default OUT.html)")
+    p.add_argument("--snapshot", default=None, metavar="STORE.h5", help="store whose last frame is pictured")
+    p.add_argument("--mu", type=_float_or_inf, default=None)
+    _common(p)
+    p.set_defaults(func=_cmd_report)
+
+    # --- convert --------------------------------------------------------------
+    p = sub.add_parser(
+        "convert", formatter_class=_Formatter, help="export frames to VTK (ParaView)",
+        description="Write frames as VTU files plus a .pvd time series (particles with radius, species, "
+                    "velocity and rigid-cluster id; contacts as line cells with state and forces).",
+        epilog=_examples("contactnet convert run.h5 -o vtk/run.pvd",
+                         "contactnet convert dump.atoms --contacts dump.pairs --columns MAP -o vtk/run.pvd"))
+    p.add_argument("input")
+    p.add_argument("-o", "--output", required=True, help="output .pvd (time series) or .vtu (one frame)")
+    p.add_argument("--contacts", default=None)
+    p.add_argument("--columns", default=None)
+    p.add_argument("--mu", type=_float_or_inf, default=None)
+    p.add_argument("--frames", default=None, metavar="START:STOP:STEP")
+    p.add_argument("--no-rigidity", action="store_true", help="do not compute rigid-cluster ids")
+    _common(p)
+    p.set_defaults(func=_cmd_convert)
+
+    # --- info -----------------------------------------------------------------
+    p = sub.add_parser("info", formatter_class=_Formatter, help="what a file holds",
+                       description="Describe an HDF5 store or analysis file, a LAMMPS dump or an LF-DEM file.",
+                       epilog=_examples("contactnet info run.h5", "contactnet info dump.atoms.gz"))
+    p.add_argument("file")
+    p.add_argument("--count", action="store_true", help="count the frames of a text file (reads it all)")
+    _common(p)
+    p.set_defaults(func=_cmd_info)
+    return top
+
+
+def _version():
+    from . import __version__
+
+    return __version__
+
+
+# ---------------------------------------------------------------------------
+class _Progress:
+    """A tqdm bar (or nothing when quiet / tqdm missing)."""
+
+    def __init__(self, quiet, total=None, unit="frame", desc=None):
+        self.bar = None
+        if not quiet:
+            try:
+                from tqdm import tqdm
+            except ImportError:  # pragma: no cover - optional
+                return
+            self.bar = tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, dynamic_ncols=True, leave=False)
+
+    def update(self, n=1):
+        if self.bar is not None:
+            self.bar.update(n)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _say(args, *lines):
+    if not args.quiet:
+        for line in lines:
+            print(line)
+
+
+def _analysis_options(args):
+    from .workflows import AnalysisOptions
+
+    analyses = tuple(a.strip() for a in args.analyses.split(",") if a.strip())
+    return AnalysisOptions(analyses=analyses, mu=args.mu, rigidity_model=args.model,
+                           include_sliding=args.include_sliding, contact_tol=args.contact_tol,
+                           species_radius=args.species_radius, eta_0=args.eta0)
+
+
+def _executor(args):
+    from .workflows import Executor
+
+    return Executor(workers=args.workers, scheduler=args.scheduler)
+
+
+def _cmd_analyze(args):
+    from .workflows import (analyze_inputs, expand_inputs, format_summary, parse_frames, write_csv, write_parquet,
+                            write_summary, write_table)
+
+    options = _analysis_options(args)
+    specs = expand_inputs(args.inputs, contacts=args.contacts, columns=args.columns, mu=args.mu, kind=args.kind,
+                          strict=args.strict)
+    selection = parse_frames(args.frames)
+    executor = _executor(args)
+    bar = _Progress(args.quiet, desc="analyze")
+    try:
+        result = analyze_inputs(specs, options, selection, executor, progress=bar.update)
+    finally:
+        bar.close()
+    out = write_table(args.output, result.columns, sources=result.sources,
+                      attrs={"analyses": list(options.analyses), "mu": "none" if args.mu is None else args.mu})
+    write_summary(out, result.summary)
+    written = [f"table: {out} (group analysis/, {result.summary['n_frames']} rows, {len(result.columns)} columns)"]
+    if args.csv:
+        written.append(f"csv:   {write_csv(args.csv, result.columns, result.sources)}")
+    if args.parquet:
+        written.append(f"parquet: {write_parquet(args.parquet, result.columns)}")
+    _say(args, f"analysed {result.summary['n_frames']} frame(s) of {len(specs)} input(s) on {executor!r}",
+         format_summary(result.summary), *written)
+    return 0
+
+
+def _cmd_simulate(args):
+    from .workflows.simulate import load_run_config, run_simulation
+
+    run = load_run_config(args.config, {k: getattr(args, k) for k in (
+        "n_particles", "phi", "stress", "rate", "mu", "size_ratio", "small_area_fraction", "repulsion", "kn",
+        "seed")}, strain=args.strain, output=args.output)
+    bar = _Progress(args.quiet, total=run.strain, unit="strain", desc="simulate")
+    try:
+        path = run_simulation(run, resume=args.resume, progress=bar.update)
+    finally:
+        bar.close()
+    _say(args, f"store: {path}")
+    return 0
+
+
+def _cmd_sweep(args):
+    from .workflows.simulate import load_run_config
+    from .workflows.sweep import run_sweep
+
+    base = load_run_config(args.config, {"n_particles": args.n_particles, "mu": args.mu, "seed": args.seed},
+                           strain=args.strain, output=None)
+    bar = _Progress(args.quiet, total=len(args.phi) * len(args.stress), unit="run", desc="sweep")
+    try:
+        result = run_sweep(args.phi, args.stress, args.outdir, base=base, transient=args.transient,
+                           executor=_executor(args), progress=bar.update)
+    finally:
+        bar.close()
+    _say(args, f"{result.n_runs} run(s): {result.n_skipped} already done, {result.n_run} run now",
+         f"flow curve: {result.csv_path}", f"            {result.h5_path}")
+    return 0
+
+
+def _cmd_plot(args):
+    from . import plotting
+    from .workflows.figures import figure_from_file
+
+    out = Path(args.output or f"{args.kind}.png")
+    fig = figure_from_file(args.kind, args.input, frame=args.frame, contacts=args.contacts, columns=args.columns,
+                           mu=args.mu, dpi=args.dpi)
+    plotting.save_figure(fig, out)
+    _say(args, f"{args.kind}: {out}")
+    return 0
+
+
+def _cmd_report(args):
+    from .workflows.figures import report_from_file
+
+    path = report_from_file(args.table, args.output, snapshot=args.snapshot, mu=args.mu)
+    _say(args, f"report: {path}")
+    return 0
+
+
+def _cmd_convert(args):
+    from .workflows.convert import convert_to_vtk
+    from .workflows import parse_frames
+
+    bar = _Progress(args.quiet, desc="convert")
+    try:
+        path = convert_to_vtk(args.input, args.output, contacts=args.contacts, columns=args.columns, mu=args.mu,
+                              selection=parse_frames(args.frames), rigidity=not args.no_rigidity,
+                              progress=bar.update)
+    finally:
+        bar.close()
+    _say(args, f"vtk: {path}")
+    return 0
+
+
+def _cmd_info(args):
+    from .workflows.info import describe
+
+    print(describe(args.file, count_frames=args.count))
+    return 0
+
+
+# ---------------------------------------------------------------------------
+def main(argv=None) -> int:
+    """Entry point of the ``contactnet`` console script; returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, 1 on an error (one line on stderr), 2 on a usage
+        error, 130 when interrupted.
+    """
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    args.quiet = getattr(args, "quiet", False)
+    args.debug = getattr(args, "debug", False)
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        if args.debug:
+            raise
+        print("contactnet: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (ContactnetError, OSError) as exc:
+        if args.debug:
+            raise
+        print(f"contactnet: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_ERROR
+    except Exception as exc:  # an unexpected failure: still one line, but say it is a bug
+        if args.debug:
+            raise
+        print(f"contactnet: internal error ({type(exc).__name__}: {_one_line(exc)}); rerun with --debug and "
+              f"report it", file=sys.stderr)
+        return EXIT_ERROR
+
+
+def _one_line(exc) -> str:
+    text = str(exc) or type(exc).__name__
+    if isinstance(exc, OSError) and exc.filename and str(exc.filename) not in text:
+        text = f"{exc.filename}: {text}"
+    return " ".join(text.split())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,138 @@
+"""Batch analysis of many inputs: plan small tasks, run them anywhere, gather one table.
+
+>>> from contactnet.workflows import expand_inputs, analyze_inputs     # doctest: +SKIP
+>>> specs = expand_inputs(["run/dump.*.gz"], contacts=["run/pairs.*.gz"], columns="i=c_p[1],...", mu=1.0)
+>>> result = analyze_inputs(specs, AnalysisOptions(mu=1.0), executor=Executor(workers=4))
+>>> result.columns["m_rig"]                                           # one entry per frame
+
+Memory: a task is one input file (or an interleaved share of its frames),
+read one frame at a time by the worker that runs it; only the rows (a few
+dozen floats per frame) come back.  With ``max_pending`` tasks in flight, the
+driver holds at most ``max_pending`` files' worth of *rows*, and each worker
+at most one frame of one file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import ContactnetError, FormatError, ValidationError
+from .analyze import AnalysisOptions, analyze_snapshot, summarize
+from .parallel import Executor, run_tasks
+from .sources import FrameSelection, InputSpec, iter_frames
+from .table import rows_to_columns
+
+__all__ = ["AnalysisTask", "AnalysisResult", "plan_tasks", "analyze_task", "analyze_inputs"]
+
+
+@dataclass(frozen=True)
+class AnalysisTask:
+    """One unit of work: the frames ``selection`` of input number ``source`` (picklable, small)."""
+
+    source: int
+    spec: InputSpec
+    selection: FrameSelection
+    options: AnalysisOptions
+
+
+@dataclass(frozen=True)
+class AnalysisResult:
+    """What :func:`analyze_inputs` returns.
+
+    Attributes
+    ----------
+    columns : dict of str to numpy.ndarray, shape (T,)
+        The per-frame table, rows sorted by (source, frame).
+    sources : list of str
+        Input paths, indexed by the ``source`` column.
+    summary : dict
+        :func:`contactnet.workflows.summarize` of the table.
+    """
+
+    columns: dict
+    sources: list
+    summary: dict
+
+
+def plan_tasks(specs, options: AnalysisOptions, selection: FrameSelection | None = None, n_workers: int = 1):
+    """Tasks for a run: one per input, or each input's frames interleaved over the workers.
+
+    When there are fewer inputs than workers, input ``k`` is split into
+    ``ceil(n_workers / n_inputs)`` interleaved shares (frames ``s, s + n, ...``),
+    so one long dump still keeps every worker busy.
+
+    Yields
+    ------
+    AnalysisTask
+        Lazily, so an iterable of 10^4 specs is never expanded at once.
+    """
+    selection = selection or FrameSelection()
+    specs = list(specs) if not hasattr(specs, "__len__") else specs
+    shares = max(1, math.ceil(n_workers / max(len(specs), 1))) if n_workers > 1 else 1
+    for k, spec in enumerate(specs):
+        for s in range(shares):
+            yield AnalysisTask(k, spec, selection.split(s, shares) if shares > 1 else selection, options)
+
+
+def analyze_task(task: AnalysisTask) -> list:
+    """Run one task: read its frames one at a time and return their rows.
+
+    Raises
+    ------
+    ContactnetError
+        Reader or analysis errors, with the file and frame in the message.
+    """
+    rows = []
+    frame = None
+    try:
+        for frame, snapshot, scalars in iter_frames(task.spec, task.selection):
+            row = {"source": task.source, "frame": frame}
+            row.update(analyze_snapshot(snapshot, task.options, scalars))
+            rows.append(row)
+    except FormatError:
+        raise
+    except ContactnetError as exc:
+        where = task.spec.path if frame is None else f"{task.spec.path}, frame {frame}"
+        raise ValidationError(f"{where}: {exc}") from exc
+    return rows
+
+
+def analyze_inputs(specs, options: AnalysisOptions | None = None, selection: FrameSelection | None = None,
+                   executor: Executor | None = None, progress=None) -> AnalysisResult:
+    """Analyse every selected frame of every input; one table, identical whatever the executor.
+
+    Parameters
+    ----------
+    specs : sequence of InputSpec
+        From :func:`contactnet.workflows.expand_inputs`.
+    options : AnalysisOptions, optional
+    selection : FrameSelection, optional
+        Frames of each file (default all).
+    executor : Executor, optional
+        Serial by default; ``Executor(workers=N)`` or ``Executor(scheduler=...)``.
+    progress : callable, optional
+        ``progress(n_rows_done_in_this_task)`` after each task (a tqdm
+        ``update``).
+
+    Returns
+    -------
+    AnalysisResult
+
+    Raises
+    ------
+    ContactnetError
+        The first failing file/frame.
+    """
+    options = options or AnalysisOptions()
+    executor = executor or Executor(workers=1)
+    n_workers = 1 if executor.kind == "serial" else (executor.workers or 2)
+    specs = list(specs)
+    tasks = plan_tasks(specs, options, selection, n_workers)
+    rows = []
+    callback = None if progress is None else (lambda r: progress(len(r)))
+    for result in run_tasks(analyze_task, tasks, executor, on_result=callback):
+        rows.extend(result)
+    rows.sort(key=lambda r: (r["source"], r["frame"]))
+    columns = rows_to_columns(rows)
+    return AnalysisResult(columns, [s.path for s in specs], summarize(columns))

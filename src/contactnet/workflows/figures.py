@@ -1,0 +1,181 @@
+"""Figures and reports from files: what ``contactnet plot`` and ``contactnet report`` do.
+
+These functions read what a figure needs (one frame, an analysis table, a
+sweep's flow-curve table), run the analysis the figure shows, and hand plain
+arrays to :mod:`contactnet.plotting`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ConfigError, FormatError
+from .sources import detect_kind, read_frame
+from .table import read_table
+
+__all__ = ["FIGURE_KINDS", "figure_from_file", "report_from_file", "snapshot_figure", "jamming_onsets"]
+
+FIGURE_KINDS = ("snapshot", "rose", "mrig", "timeseries", "flow", "correlation")
+
+#: HDF5 group of a sweep's flow-curve table.
+FLOW_CURVE_GROUP = "flow_curve"
+
+
+def jamming_onsets(x, rate) -> list:
+    """x values at which a negative-rate (shear-jammed) episode of a stress-controlled run begins."""
+    from ..rheology import jamming_events
+
+    x = np.asarray(x, dtype=float)
+    return [float(x[k]) for k in jamming_events(np.asarray(rate, dtype=float)).start]
+
+
+def snapshot_figure(snapshot, mu=None, **kwargs):
+    """:func:`contactnet.plotting.plot_snapshot` with the rigid clusters of the frame computed."""
+    from ..plotting import plot_snapshot
+    from ..rigidity import rigid_clusters
+
+    rig = rigid_clusters(snapshot, mu=mu) if snapshot.contacts is not None else None
+    return plot_snapshot(snapshot, rig, **kwargs)
+
+
+def _series_figure(columns, dpi):
+    from ..plotting import plot_time_series
+
+    names = [k for k in ("rate", "eta_r", "z_net", "m_rig") if k in columns]
+    if not names:
+        raise ConfigError("the table has none of rate, eta_r, z_net, m_rig to plot")
+    xname = "strain" if "strain" in columns and np.isfinite(columns["strain"]).all() else "frame"
+    x = columns[xname].astype(float)
+    events = jamming_onsets(x, columns["rate"]) if "rate" in columns else ()
+    return plot_time_series(x, {k: columns[k] for k in names}, events=events, xlabel=xname, dpi=dpi)
+
+
+def _flow_figure(path, dpi):
+    from ..plotting import plot_flow_curves
+    from ..rheology import fit_wyart_cates
+
+    cols, _ = read_table(path, FLOW_CURVE_GROUP)
+    phi, sigma, eta = cols["phi"], cols["stress"], cols["eta_r"]
+    model = None
+    good = np.isfinite(eta) & (eta > 0)
+    if good.sum() >= 4 and len(np.unique(phi[good])) >= 2:
+        try:
+            fit = fit_wyart_cates(phi[good], sigma[good], eta[good])
+            model = lambda p, s: fit.model.viscosity(p, s)  # noqa: E731
+        except Exception:  # a fit that does not converge leaves the data plot
+            model = None
+    return plot_flow_curves(phi, sigma, eta, model=model, dpi=dpi)
+
+
+def _correlation_figure(path, dpi, frames=None):
+    from ..fabric import stress_correlation
+    from ..io import SnapshotStore
+    from ..plotting import plot_stress_correlation
+
+    with SnapshotStore(path, "r") as store:
+        n = len(store)
+        idx = range(n) if frames is None else range(*frames.as_slice().indices(n))
+        snaps = [store[k] for k in idx]
+    corr = stress_correlation(snaps)
+    return plot_stress_correlation(corr.r_centres / np.mean(snaps[0].radii), corr.s,
+                                   title=f"susceptibility {corr.susceptibility:.4g}", dpi=dpi)
+
+
+def figure_from_file(kind: str, path, *, frame: int = -1, contacts=None, columns=None, mu=None, dpi=120):
+    """The figure of one kind for one file.
+
+    Parameters
+    ----------
+    kind : {"snapshot", "rose", "mrig", "timeseries", "flow", "correlation"}
+        ``snapshot`` / ``rose``: a frame of any input; ``mrig`` /
+        ``timeseries``: an analysis table (``analyze -o``); ``flow``: a
+        sweep's ``flow_curve.h5``; ``correlation``: S(r) over a store's frames.
+    path : str or Path
+    frame : int
+        Frame for ``snapshot`` and ``rose`` (negative from the end).
+    contacts, columns, mu
+        LAMMPS contact file, column map and friction coefficient.
+    dpi : int
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ConfigError, FormatError
+        Unknown kind, or a file that does not hold what the kind needs.
+    """
+    if kind not in FIGURE_KINDS:
+        raise ConfigError(f"unknown figure kind {kind!r}; choose from {', '.join(FIGURE_KINDS)}")
+    if kind in ("snapshot", "rose"):
+        snap, _ = read_frame(path, frame, contacts=contacts, columns=columns, mu=mu)
+        if kind == "snapshot":
+            return snapshot_figure(snap, mu=mu, dpi=dpi, title=f"{Path(path).name}, frame {frame}")
+        from ..fabric import angular_distribution
+        from ..plotting import plot_rose
+
+        ang = angular_distribution(snap)
+        pairs = {k: v for k, v in ang.values.items() if k != "all" and np.isfinite(v).all()}
+        return plot_rose(ang.edges, pairs or {"all": ang.values["all"]}, dpi=dpi)
+    if kind == "mrig":
+        from ..plotting import plot_m_rig_distribution
+
+        cols, _ = read_table(path)
+        if "m_rig" not in cols:
+            raise FormatError("the analysis table has no m_rig column (run analyze with the rigidity analysis)",
+                              path=path)
+        return plot_m_rig_distribution(cols["m_rig"], dpi=dpi)
+    if kind == "timeseries":
+        cols, _ = read_table(path)
+        return _series_figure(cols, dpi)
+    if kind == "flow":
+        return _flow_figure(path, dpi)
+    return _correlation_figure(path, dpi)
+
+
+def report_from_file(table_path, out_path=None, *, snapshot=None, mu=None):
+    """``contactnet report``: the HTML report of an analysis file, picturing a store's last frame.
+
+    Parameters
+    ----------
+    table_path : str or Path
+        HDF5 file with an ``analysis/`` table.
+    out_path : str or Path, optional
+        Default: ``table_path`` with suffix ``.html``.
+    snapshot : str or Path, optional
+        Store (or other input) whose last frame is pictured; default
+        ``table_path`` itself when it is also a snapshot store.
+    mu : float, optional
+
+    Returns
+    -------
+    Path
+    """
+    from ..rigidity import rigid_clusters
+    from .report import write_report
+
+    frame_src = snapshot
+    if frame_src is None and detect_kind(table_path) == "store" and _is_store(table_path):
+        frame_src = table_path
+    snap = rig = ang = None
+    if frame_src is not None:
+        snap, _ = read_frame(frame_src, -1)
+        if snap.contacts is not None and len(snap.contacts):
+            from ..fabric import angular_distribution
+
+            rig = rigid_clusters(snap, mu=mu)
+            ang = angular_distribution(snap)
+    return write_report(table_path, out_path, snapshot=snap, rigidity=rig, angular=ang)
+
+
+def _is_store(path) -> bool:
+    from ..io import SnapshotStore
+
+    try:
+        with SnapshotStore(path, "r") as store:
+            return len(store) > 0
+    except (FormatError, OSError, KeyError, ValueError):
+        return False

@@ -1,0 +1,194 @@
+"""Run many small tasks: serially, on a local process pool, or on a Dask distributed cluster.
+
+Every task is a picklable ``(function, argument)`` pair whose argument is
+small (a file path and a frame selection) and whose result is small (a list
+of flat dicts).  Tasks are drawn *lazily* from their iterable and at most
+``max_pending`` are in flight at once, so a run over 10^4 files never holds
+more than ``max_pending`` files' worth of work: each worker reads one frame
+at a time of the one file it is given, and only rows come back.
+
+Results are yielded in task order whatever the completion order, so a
+parallel run gives the same table, row for row, as the serial run.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import deque
+
+from ..errors import ConfigError, require
+
+__all__ = ["run_tasks", "default_workers", "Executor"]
+
+
+def default_workers() -> int:
+    """Cores usable by this process (``os.sched_getaffinity`` where available)."""
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(os.cpu_count() or 1, 1)
+
+
+class Executor:
+    """Where tasks run: ``Executor(workers=N)`` or ``Executor(scheduler="tcp://host:port")``.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Local processes; ``1`` runs in this process (no pickling), ``None``
+        uses every core.
+    scheduler : str, optional
+        Address of a running ``dask.distributed`` scheduler; excludes
+        ``workers``.
+    max_pending : int, optional
+        Tasks in flight at once (default twice the number of workers); the
+        memory bound of a run.
+
+    Raises
+    ------
+    ConfigError
+        Both ``workers`` and ``scheduler``, or ``workers < 1``.
+    """
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None, max_pending: int | None = None):
+        if workers is not None and scheduler is not None:
+            raise ConfigError("give either --workers (local processes) or --scheduler (a Dask cluster), not both")
+        if workers is not None and workers < 1:
+            raise ConfigError(f"--workers must be >= 1 (got {workers})")
+        if max_pending is not None and max_pending < 1:
+            raise ConfigError(f"max_pending must be >= 1 (got {max_pending})")
+        self.scheduler = scheduler
+        self.workers = workers if workers is not None or scheduler is not None else default_workers()
+        self.max_pending = max_pending
+
+    @property
+    def kind(self) -> str:
+        """``"serial"``, ``"processes"`` or ``"dask"``."""
+        if self.scheduler is not None:
+            return "dask"
+        return "serial" if self.workers == 1 else "processes"
+
+    def __repr__(self):
+        where = self.scheduler if self.kind == "dask" else f"{self.workers} worker(s)"
+        return f"Executor({self.kind}, {where})"
+
+
+def run_tasks(function, arguments, executor: Executor | None = None, *, on_result=None):
+    """Apply ``function`` to each argument, yielding results in argument order.
+
+    Parameters
+    ----------
+    function : callable
+        A module-level (picklable) function of one argument.
+    arguments : iterable
+        Consumed lazily: at most ``executor.max_pending`` arguments are drawn
+        ahead of the results already yielded.
+    executor : Executor, optional
+        Default: serial.
+    on_result : callable, optional
+        ``on_result(result)`` called as each task completes (progress bars).
+
+    Yields
+    ------
+    object
+        ``function(argument)`` for each argument, in order.
+
+    Raises
+    ------
+    Exception
+        The first exception raised by a task, re-raised here (remaining
+        tasks are cancelled).
+
+    Examples
+    --------
+    >>> list(run_tasks(abs, [-1, 2, -3]))
+    [1, 2, 3]
+    """
+    executor = executor or Executor(workers=1)
+    if executor.kind == "serial":
+        for arg in arguments:
+            result = function(arg)
+            if on_result is not None:
+                on_result(result)
+            yield result
+        return
+    if executor.kind == "processes":
+        yield from _run_pool(function, arguments, executor, on_result)
+    else:
+        yield from _run_dask(function, arguments, executor, on_result)
+
+
+def _bounded(submit, wait_one, arguments, max_pending, on_result):
+    """Shared bookkeeping: submit lazily, keep at most max_pending in flight, yield in order."""
+    it = iter(arguments)
+    pending = deque()        # futures in submission order
+    done = {}
+    exhausted = False
+    while True:
+        while not exhausted and len(pending) < max_pending:
+            try:
+                arg = next(it)
+            except StopIteration:
+                exhausted = True
+                break
+            pending.append(submit(arg))
+        if not pending:
+            return
+        head = pending[0]
+        if head not in done:
+            for fut, result in wait_one(pending, done):
+                done[fut] = result
+                if on_result is not None:
+                    on_result(result)
+            continue
+        pending.popleft()
+        yield done.pop(head)
+
+
+def _run_pool(function, arguments, executor, on_result):
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    max_pending = executor.max_pending or 2 * executor.workers
+    # spawn: numba and h5py are not fork-safe once threads exist in the parent
+    with ProcessPoolExecutor(max_workers=executor.workers, mp_context=mp.get_context("spawn")) as pool:
+        def submit(arg):
+            return pool.submit(function, arg)
+
+        def wait_one(pending, done):
+            todo = [f for f in pending if f not in done]
+            finished, _ = wait(todo, return_when=FIRST_COMPLETED)
+            return [(f, f.result()) for f in finished]
+
+        try:
+            yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+def _run_dask(function, arguments, executor, on_result):
+    distributed = require("distributed", "--scheduler (Dask distributed)", "dask")
+    try:
+        client = distributed.Client(executor.scheduler, set_as_default=False, timeout=30)
+    except (OSError, TimeoutError) as exc:
+        raise ConfigError(f"cannot connect to the Dask scheduler at {executor.scheduler}: {exc}") from exc
+    try:
+        n_workers = max(len(client.scheduler_info().get("workers", {})), 1)
+        max_pending = executor.max_pending or 2 * n_workers
+
+        def submit(arg):
+            return client.submit(function, arg, pure=False)
+
+        def wait_one(pending, done):
+            todo = [f for f in pending if f not in done]
+            finished = distributed.wait(todo, return_when="FIRST_COMPLETED").done
+            out = []
+            for f in finished:
+                out.append((f, f.result()))
+                f.release()
+            return out
+
+        yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
+    finally:
+        client.close()

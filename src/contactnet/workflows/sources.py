@@ -1,0 +1,348 @@
+"""Inputs of a batch run: which files, what kind, and how to stream their frames.
+
+An :class:`InputSpec` is a small, picklable description of one input (a
+LAMMPS dump with its optional ``dump local`` contact file, an LF-DEM
+particle/interaction file pair, or a contactnet HDF5 store).  Workers receive
+specs, never snapshots: each opens its own file and reads only its frames, so
+nothing large travels between processes or through a Dask scheduler.
+"""
+
+from __future__ import annotations
+
+import glob
+import itertools
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ConfigError
+
+__all__ = ["InputSpec", "FrameSelection", "expand_inputs", "detect_kind", "iter_frames", "parse_frames",
+           "KINDS", "read_frame"]
+
+KINDS = ("lammps", "lfdem", "store")
+
+_H5_SUFFIXES = (".h5", ".hdf5", ".hdf")
+
+
+@dataclass(frozen=True)
+class FrameSelection:
+    """Frames ``start, start + step, ...`` below ``stop`` (None: to the end) of one file."""
+
+    start: int = 0
+    stop: int | None = None
+    step: int = 1
+
+    def __post_init__(self):
+        if self.start < 0 or (self.stop is not None and self.stop < 0) or self.step < 1:
+            raise ConfigError(f"frame selection needs start >= 0, stop >= 0 and step >= 1 "
+                              f"(got {self.start}:{self.stop}:{self.step})")
+
+    def as_slice(self) -> slice:
+        """The selection as a Python slice."""
+        return slice(self.start, self.stop, self.step)
+
+    def split(self, k: int, n: int) -> "FrameSelection":
+        """The ``k``-th of ``n`` interleaved parts: together they hold each selected frame once."""
+        return FrameSelection(self.start + k * self.step, self.stop, self.step * n)
+
+    def __str__(self):
+        return f"{self.start}:{'' if self.stop is None else self.stop}:{self.step}"
+
+
+def parse_frames(text: str | None) -> FrameSelection:
+    """Parse ``START:STOP:STEP`` (any part may be empty), or a single index ``K``.
+
+    Examples
+    --------
+    >>> parse_frames("10::5")
+    FrameSelection(start=10, stop=None, step=5)
+    >>> parse_frames("3")
+    FrameSelection(start=3, stop=4, step=1)
+    """
+    if text is None or text.strip() in ("", ":"):
+        return FrameSelection()
+    parts = text.split(":")
+    try:
+        if len(parts) == 1:
+            k = int(parts[0])
+            return FrameSelection(k, k + 1, 1)
+        if len(parts) > 3:
+            raise ValueError
+        vals = [int(p) if p.strip() else None for p in parts] + [None] * (3 - len(parts))
+    except ValueError:
+        raise ConfigError(f"cannot read frame selection {text!r}; expected START:STOP:STEP, e.g. '0:100:2'") from None
+    start, stop, step = vals
+    return FrameSelection(start or 0, stop, step or 1)
+
+
+@dataclass(frozen=True)
+class InputSpec:
+    """One input of a batch run.
+
+    Parameters
+    ----------
+    path : str
+        LAMMPS atoms dump, LF-DEM ``par_*.dat`` file, or HDF5 store.
+    kind : {"lammps", "lfdem", "store"}
+    contacts : str, optional
+        LAMMPS ``dump local`` contact file, or the LF-DEM ``int_*.dat`` file.
+    columns : str, optional
+        LAMMPS column map ``name=COLUMN,...`` (see
+        :func:`contactnet.io.lammps.parse_column_map`).
+    mu : float, optional
+        Friction coefficient for the contact states.
+    strict : bool
+        Raise on a truncated last frame instead of warning.
+    """
+
+    path: str
+    kind: str
+    contacts: str | None = None
+    columns: str | None = None
+    mu: float | None = None
+    strict: bool = False
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ConfigError(f"unknown input kind {self.kind!r}; choose from {', '.join(KINDS)}")
+
+
+def _natural_key(path: str):
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", path)]
+
+
+def _expand(patterns, what: str) -> list[str]:
+    out = []
+    for pattern in patterns:
+        pattern = os.path.expanduser(str(pattern))
+        if glob.has_magic(pattern):
+            matches = sorted(glob.glob(pattern), key=_natural_key)
+            if not matches:
+                raise ConfigError(f"no {what} matches {pattern!r}")
+            out.extend(matches)
+        else:
+            if not os.path.exists(pattern):
+                raise ConfigError(f"{what} {pattern!r} does not exist")
+            out.append(pattern)
+    return out
+
+
+def detect_kind(path) -> str:
+    """``"store"`` for HDF5 files, ``"lfdem"`` for ``par_*`` files, else ``"lammps"``.
+
+    HDF5 is recognised by its signature bytes as well as by suffix.
+    """
+    p = Path(path)
+    if p.suffix.lower() in _H5_SUFFIXES:
+        return "store"
+    try:
+        with open(p, "rb") as fh:
+            if fh.read(8) == b"\x89HDF\r\n\x1a\n":
+                return "store"
+    except OSError:
+        pass
+    if p.name.startswith("par_"):
+        return "lfdem"
+    return "lammps"
+
+
+def _lfdem_partner(par_path: str) -> str:
+    p = Path(par_path)
+    partner = p.with_name("int_" + p.name[len("par_"):])
+    if not partner.exists():
+        raise ConfigError(f"LF-DEM particle file {par_path!r} has no interaction file {str(partner)!r} beside it; "
+                          f"pass it with --contacts")
+    return str(partner)
+
+
+def expand_inputs(patterns, *, contacts=None, columns=None, mu=None, kind=None, strict=False) -> list[InputSpec]:
+    """Expand globs into input specs, pairing atoms files with their contact files.
+
+    Parameters
+    ----------
+    patterns : sequence of str
+        Paths or glob patterns (sorted naturally, so ``dump.10`` follows
+        ``dump.9``).
+    contacts : sequence of str or str, optional
+        Contact files (LAMMPS ``dump local`` or LF-DEM ``int_*``): one per
+        input after glob expansion, paired in sorted order.  LF-DEM
+        interaction files are found beside ``par_*`` files when not given.
+    columns : str, optional
+        LAMMPS column map for the contact files.
+    mu : float, optional
+    kind : str, optional
+        Force the input kind instead of detecting it per file.
+    strict : bool
+
+    Returns
+    -------
+    list of InputSpec
+
+    Raises
+    ------
+    ConfigError
+        A pattern matching nothing, a missing file, or a number of contact
+        files that does not match the inputs.
+    """
+    paths = _expand(patterns, "input file")
+    if isinstance(contacts, (str, os.PathLike)):
+        contacts = [contacts]
+    partners = _expand(contacts, "contact file") if contacts else None
+    if partners is not None and len(partners) != len(paths):
+        raise ConfigError(f"{len(paths)} input file(s) but {len(partners)} contact file(s); give one contact file "
+                          f"per input (paired in sorted order)")
+    specs = []
+    for k, path in enumerate(paths):
+        kd = kind or detect_kind(path)
+        partner = partners[k] if partners is not None else None
+        if kd == "lfdem" and partner is None:
+            partner = _lfdem_partner(path)
+        if kd == "store" and partner is not None:
+            raise ConfigError(f"{path!r} is an HDF5 store; stores carry their contacts, drop --contacts")
+        if columns is not None and kd != "lammps":
+            raise ConfigError(f"--columns applies to LAMMPS contact dumps; {path!r} is a {kd} input")
+        if columns is not None and partner is None:
+            raise ConfigError("--columns maps the columns of a LAMMPS 'dump local' contact file; give it with "
+                              "--contacts")
+        specs.append(InputSpec(str(path), kd, partner, columns, mu, strict))
+    return specs
+
+
+def _select(iterator, selection: FrameSelection):
+    return itertools.islice(iterator, selection.start, selection.stop, selection.step)
+
+
+def iter_frames(spec: InputSpec, selection: FrameSelection | None = None):
+    """Stream the selected frames of one input, one at a time.
+
+    Parameters
+    ----------
+    spec : InputSpec
+    selection : FrameSelection, optional
+        Default: every frame.
+
+    Yields
+    ------
+    frame : int
+        Index of the frame within the file.
+    snapshot : Snapshot
+    scalars : dict of str to float
+        The source's own per-frame scalars (rate, eta_r, ... from a store;
+        empty for LAMMPS and LF-DEM particle files).
+
+    Raises
+    ------
+    FormatError
+        From the readers, with file and line.
+    """
+    selection = selection or FrameSelection()
+    frames = itertools.count(selection.start, selection.step)
+    if spec.kind == "store":
+        yield from _iter_store(spec, selection)
+        return
+    if spec.kind == "lammps":
+        from ..io import lammps
+
+        if spec.contacts is not None:
+            columns = lammps.parse_column_map(spec.columns) if isinstance(spec.columns, str) else spec.columns
+            it = lammps.read_lammps(spec.path, spec.contacts, columns=columns, mu=spec.mu)
+        else:
+            it = lammps.read_lammps_dump(spec.path, strict=spec.strict)
+    else:
+        from ..io import read_lfdem
+
+        it = read_lfdem(spec.path, spec.contacts)
+    for k, snap in zip(frames, _select(it, selection)):
+        yield k, snap, {}
+
+
+#: Store table whose rows give per-frame scalars (rate, eta_r, ...), matched to frames by strain.
+TIMESERIES_TABLE = "timeseries"
+
+
+def _iter_store(spec: InputSpec, selection: FrameSelection):
+    from ..io import SnapshotStore
+
+    with SnapshotStore(spec.path, "r") as store:
+        n = len(store)
+        series = store.table(TIMESERIES_TABLE) if TIMESERIES_TABLE in store.tables() else None
+        for k in range(*selection.as_slice().indices(n)):
+            snap = store[k]
+            yield k, snap, _matching_row(series, snap)
+
+
+def _matching_row(series, snap) -> dict:
+    """The time-series row recorded at this frame's strain (or time): the source's own scalars.
+
+    The nearest row in strain (time when the frame has no strain) is taken
+    when it lies within 1e-6 relative (plus 1e-9 absolute) of the frame's
+    value; otherwise the frame gets no source scalars rather than a wrong one.
+    """
+    if not series:
+        return {}
+    import numpy as np
+
+    for key, value in (("strain", snap.strain), ("time", snap.time)):
+        if value is None or key not in series:
+            continue
+        x = np.asarray(series[key], dtype=float)
+        if not len(x):
+            return {}
+        k = int(np.nanargmin(np.abs(x - value)))
+        if abs(x[k] - value) <= 1e-6 * abs(value) + 1e-9:
+            return {name: float(col[k]) for name, col in series.items() if name not in ("strain", "time")}
+        return {}
+    return {}
+
+
+def read_frame(path, frame: int = -1, *, contacts=None, columns=None, mu=None, kind=None):
+    """One frame of an input file (negative ``frame`` counts from the end).
+
+    Parameters
+    ----------
+    path : str
+        Any input :func:`expand_inputs` accepts (one file).
+    frame : int
+        Frame index; ``-1`` is the last frame.
+    contacts, columns, mu, kind
+        As for :func:`expand_inputs`.
+
+    Returns
+    -------
+    snapshot : Snapshot
+    scalars : dict
+        The source's per-frame scalars.
+
+    Raises
+    ------
+    ConfigError
+        When the file has no such frame.
+
+    Notes
+    -----
+    A negative index on a text file streams through the file keeping only
+    the last ``-frame`` frames.
+    """
+    spec = expand_inputs([path], contacts=[contacts] if contacts else None, columns=columns, mu=mu, kind=kind)[0]
+    if frame >= 0:
+        for _, snap, scalars in iter_frames(spec, FrameSelection(frame, frame + 1)):
+            return snap, scalars
+        raise ConfigError(f"{path} has no frame {frame}")
+    if spec.kind == "store":
+        from ..io import SnapshotStore
+
+        with SnapshotStore(spec.path, "r") as store:
+            n = len(store)
+        if n < -frame:
+            raise ConfigError(f"{path} holds {n} frame(s); there is no frame {frame}")
+        return read_frame(path, n + frame, kind="store")
+    import collections
+
+    last = collections.deque(maxlen=-frame)
+    for _, snap, scalars in iter_frames(spec):
+        last.append((snap, scalars))
+    if len(last) < -frame:
+        raise ConfigError(f"{path} holds {len(last)} frame(s); there is no frame {frame}")
+    return last[0]
