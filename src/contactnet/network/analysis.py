@@ -10,7 +10,7 @@ import numpy as np
 from ..errors import ValidationError
 from ..snapshot import Snapshot
 from .clusters import _components, _triangles, cluster_size_distribution
-from .graph import _csr, branch_vectors_of, frictional_contacts
+from .graph import _csr_arrays, branch_vectors_of, frictional_contacts
 from .molloy_reed import molloy_reed
 from .wrapping import cluster_wrapping
 
@@ -189,9 +189,8 @@ def frictional_network(snapshot: Snapshot, include_sliding: bool = False) -> Fri
     c = snapshot.contacts
     i = np.ascontiguousarray(c.i[rows])
     j = np.ascontiguousarray(c.j[rows])
-    adjacency, degrees = _csr(n, i, j)
-    indptr = adjacency.indptr
-    indices = adjacency.indices
+    indptr, indices = _csr_arrays(n, i, j)
+    degrees = np.diff(indptr)
     e = len(rows)
     z = 2.0 * e / n
     z2 = float(np.dot(degrees, degrees)) / n

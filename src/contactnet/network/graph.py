@@ -80,13 +80,24 @@ def frictional_contacts(snapshot: Snapshot, include_sliding: bool = False) -> np
     return np.flatnonzero(keep).astype(np.int64)
 
 
-def _csr(n_nodes: int, i: np.ndarray, j: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray]:
+def _csr_arrays(n_nodes: int, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """int64 ``(indptr, indices)`` of the symmetric adjacency, rows sorted (the kernels' input)."""
     indptr = np.empty(n_nodes + 1, np.int64)
     indices = np.empty(2 * len(i), np.int64)
     _kernels.csr_from_pairs(n_nodes, i, j, indptr, indices)
+    return indptr, indices
+
+
+def _as_matrix(n_nodes: int, indptr: np.ndarray, indices: np.ndarray) -> sp.csr_matrix:
+    # scipy may store int32 copies of the index arrays; the kernels keep the int64 originals
     adjacency = sp.csr_matrix((np.ones(len(indices)), indices, indptr), shape=(n_nodes, n_nodes))
     adjacency.has_sorted_indices = True
-    return adjacency, np.diff(indptr)
+    return adjacency
+
+
+def _csr(n_nodes: int, i: np.ndarray, j: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray]:
+    indptr, indices = _csr_arrays(n_nodes, i, j)
+    return _as_matrix(n_nodes, indptr, indices), np.diff(indptr)
 
 
 def adjacency_from_pairs(n_nodes: int, i, j) -> FrictionalGraph:
@@ -132,11 +143,11 @@ def adjacency_from_pairs(n_nodes: int, i, j) -> FrictionalGraph:
         e = int(np.argmax(loops))
         raise ValidationError(f"edge {e} joins node {i[e]} to itself; the graph must have no self-loops",
                               name="i", index=e)
-    graph = FrictionalGraph(*_csr(n_nodes, i, j))
-    row = _kernels.rows_have_duplicates(graph.adjacency.indptr, graph.adjacency.indices)
+    indptr, indices = _csr_arrays(n_nodes, i, j)
+    row = _kernels.rows_have_duplicates(indptr, indices)
     if row >= 0:
         raise ValidationError(f"node {row} has a repeated edge; each unordered pair may appear once", name="i")
-    return graph
+    return FrictionalGraph(_as_matrix(n_nodes, indptr, indices), np.diff(indptr))
 
 
 def frictional_graph(snapshot: Snapshot, include_sliding: bool = False) -> FrictionalGraph:
@@ -170,7 +181,9 @@ def frictional_graph(snapshot: Snapshot, include_sliding: bool = False) -> Frict
     Notes
     -----
     O(N + N_c) time and memory (one counting pass and a row-ordered
-    transpose, see :func:`adjacency_from_pairs`).
+    transpose, see :func:`adjacency_from_pairs`).  A source with forces but
+    no states can be classified first by the Coulomb rule:
+    ``snapshot.with_contacts(contactnet.classify_contacts(snapshot.contacts, mu))``.
 
     References
     ----------
