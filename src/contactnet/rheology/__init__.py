@@ -1,12 +1,39 @@
 """Mean-field rheology models and fits on plain arrays (SPEC.md section 5).
 
-Imports nothing from the rest of contactnet except :mod:`contactnet.errors`
-and :mod:`contactnet._validation`.
+* :class:`WyartCates`: Wyart–Cates viscosity with the Singh et al. mixing rule,
+  regimes, flow curves, critical point and susceptibility exponents (seed 001);
+  :func:`fit_wyart_cates` and :func:`fit_frictional_fraction` fit it to data.
+* :func:`fit_maron_pierce`: ``eta_r = k (1 - phi/phi_m)^-alpha`` by the
+  linearised fit and alpha scan of seed 002 (eqs 16-17).
+* :class:`GranularFlowCurve` and :class:`GranularPhaseDiagram`: the S-shaped
+  constitutive model ``rate = a sigma^1/2 - b sigma + c sigma^2`` of seed 000;
+  :func:`simulate_hydrodynamic_1d` and :func:`linear_growth_rates` its
+  hydrodynamic extension.
+* :func:`stress_distribution`, :func:`detect_bimodality`,
+  :func:`state_occupancy`, :func:`jamming_events`: statistics of stress and
+  rate time series.
+
+The package imports nothing from the rest of contactnet except
+:mod:`contactnet.errors` and :mod:`contactnet._validation`.
 """
+
 from .frictional_fraction import CallableFraction, ExponentialFraction
-from .wyart_cates import (CriticalPoint, FlowCurve, Regime, SusceptibilityExponents, SusceptibilityFit,
-                          WyartCates)
-from .maron_pierce import MaronPierceFit, fit_maron_pierce, maron_pierce
-from .wyart_cates_fit import FrictionalFractionFit, WyartCatesFit, fit_frictional_fraction, fit_wyart_cates
 from .granular import GranularCriticalPoint, GranularFlowCurve, GranularPhaseDiagram
 from .hydro1d import HydroResult, linear_growth_rates, simulate_hydrodynamic_1d
+from .maron_pierce import MaronPierceFit, fit_maron_pierce, maron_pierce
+from .statistics import (Bimodality, JammingEvents, StateOccupancy, StressDistribution, detect_bimodality,
+                         jamming_events, state_occupancy, stress_distribution)
+from .wyart_cates import (CriticalPoint, FlowCurve, Regime, SusceptibilityExponents, SusceptibilityFit,
+                          WyartCates)
+from .wyart_cates_fit import FrictionalFractionFit, WyartCatesFit, fit_frictional_fraction, fit_wyart_cates
+
+__all__ = [
+    "WyartCates", "Regime", "CriticalPoint", "SusceptibilityExponents", "SusceptibilityFit", "FlowCurve",
+    "ExponentialFraction", "CallableFraction",
+    "fit_wyart_cates", "fit_frictional_fraction", "WyartCatesFit", "FrictionalFractionFit",
+    "fit_maron_pierce", "maron_pierce", "MaronPierceFit",
+    "GranularFlowCurve", "GranularPhaseDiagram", "GranularCriticalPoint",
+    "simulate_hydrodynamic_1d", "linear_growth_rates", "HydroResult",
+    "stress_distribution", "detect_bimodality", "state_occupancy", "jamming_events",
+    "StressDistribution", "Bimodality", "StateOccupancy", "JammingEvents",
+]

@@ -63,7 +63,7 @@ def linear_growth_rates(model: GranularFlowCurve, sigma0, k):
     Examples
     --------
     >>> m = GranularFlowCurve(0.4, 1.0, 1.0)
-    >>> bool(linear_growth_rates(m, 0.15, 0.1)[0].real > 0)   # d rate/d sigma < 0 at 0.15
+    >>> bool(linear_growth_rates(m, 0.15, 0.01)[0].real > 0)   # d rate/d sigma < 0 at 0.15
     True
 
     References

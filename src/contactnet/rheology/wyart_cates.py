@@ -618,7 +618,7 @@ class WyartCates:
         --------
         >>> wc = WyartCates(0.2205, 0.4850, 0.6470, 0.5815, 1.87)
         >>> b = wc.susceptibility_exponents()
-        >>> round(b.above, 2), round(b.below, 2)
-        (0.67, 0.67)
+        >>> round(b.above, 3), round(b.below, 3)
+        (0.665, 0.669)
         """
         return self.susceptibility_fit(window, n).exponents
