@@ -207,9 +207,11 @@ class _DumpStream:
         self.dim = dim
         self.radius = radius
         self.block_size = block_size
+        self.truncated = False
         self._decided = None
 
     def _truncated(self, message, line):
+        self.truncated = True
         if self.strict:
             raise FormatError(f"truncated file: {message}", self.path, line)
         warnings.warn(TruncatedFileWarning(f"{self.path}, line {line}: truncated file: {message}; the complete "
