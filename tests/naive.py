@@ -77,6 +77,225 @@ def coulomb_state(fn, ft, mu, eps):
 # ======================================================================
 
 
+def pebble_game_naive(n_nodes, edges, k, l):
+    """The plain (k, l) pebble game, copy by copy, in the given order (no components, no shortcuts).
+
+    ``edges`` is a list of ``(u, v)`` copies.  Returns ``(independent, free)``:
+    one bool per copy and the free pebbles per node.  Each copy is independent
+    when its ends can collect ``l + 1`` pebbles by depth-first searches along
+    the covered (directed) copies; it is then covered by a pebble of one end.
+    """
+    free = [k] * n_nodes
+    out = [[] for _ in range(n_nodes)]   # out[x] = list of nodes y with a copy x -> y
+
+    def find_pebble(root, pinned):
+        parent = {root: None}
+        stack = [root]
+        while stack:
+            x = stack.pop()
+            for y in out[x]:
+                if y in parent:
+                    continue
+                parent[y] = x
+                if free[y] > 0 and y not in pinned:
+                    # reverse the path root ... x -> y
+                    free[y] -= 1
+                    free[root] += 1
+                    node = y
+                    while parent[node] is not None:
+                        up = parent[node]
+                        out[up].remove(node)
+                        out[node].append(up)
+                        node = up
+                    return True
+                stack.append(y)
+        return False
+
+    def collect(u, v, target):
+        while free[u] + free[v] < target:
+            if not (find_pebble(u, (u, v)) or find_pebble(v, (u, v))):
+                return False
+        return True
+
+    independent = []
+    for u, v in edges:
+        ok = u != v and collect(u, v, l + 1)
+        if ok:
+            if free[u] > 0:
+                free[u] -= 1
+                out[u].append(v)
+            else:
+                free[v] -= 1
+                out[v].append(u)
+        independent.append(ok)
+    return independent, free
+
+
+def rigid_components_bruteforce(n_nodes, edges, k, l):
+    """Rigid components from the definition, by pairwise tests with the plain pebble game (connected pieces).
+
+    Two nodes ``a != b`` are rigidly connected when one more copy of ``(a, b)``
+    would be redundant, i.e. when they lie in a common tight set (``k n' - l``
+    independent copies on its ``n'`` nodes).  The component of an edge
+    ``(a, b)`` whose ends are rigidly connected is ``{a, b}`` plus every node
+    rigidly connected to both: exact for ``l <= k`` (components are disjoint)
+    and for ``2 l = 3 k`` such as (2, 3), where three tight sets pairwise
+    sharing a node have a tight union.  Other upper-range games take the union
+    of all tight node sets containing ``a`` and ``b`` by enumeration (small
+    graphs only).  Each component is checked to be tight by playing the game
+    on its induced sub-multigraph.
+
+    Returns a list with, per copy of ``edges``, the frozenset of its
+    component's nodes (None when in no component).
+    """
+    base = list(edges)
+    connected = {}
+
+    def rc(a, b):
+        key = (min(a, b), max(a, b))
+        if key not in connected:
+            ind, _ = pebble_game_naive(n_nodes, base + [key], k, l)
+            connected[key] = not ind[-1]
+        return connected[key]
+
+    out = []
+    cache = {}
+    for a, b in base:
+        key = (min(a, b), max(a, b))
+        if key in cache:
+            out.append(cache[key])
+            continue
+        if not rc(a, b):
+            cache[key] = None
+            out.append(None)
+            continue
+        if l <= k or 2 * l == 3 * k:
+            comp = set([a, b] + [x for x in range(n_nodes) if x not in (a, b) and rc(a, x) and rc(b, x)])
+        else:
+            comp = set()
+            for extra in itertools.chain.from_iterable(
+                    itertools.combinations(others, r) for others in [[x for x in range(n_nodes) if x not in (a, b)]]
+                    for r in range(len(others) + 1)):
+                sub = {a, b, *extra}
+                inside = [(u, v) for u, v in base if u in sub and v in sub]
+                if sum(pebble_game_naive(n_nodes, inside, k, l)[0]) == k * len(sub) - l:
+                    comp |= sub
+        # for l = 0 disjoint tight sets have a tight union: keep the connected piece (l >= 1: all of it)
+        piece, todo = {a}, [a]
+        while todo:
+            x = todo.pop()
+            for u, v in base:
+                for s, t in ((u, v), (v, u)):
+                    if s == x and t in comp and t not in piece:
+                        piece.add(t)
+                        todo.append(t)
+        comp = frozenset(piece)
+        inside = [(u, v) for u, v in base if u in comp and v in comp]
+        ind, _ = pebble_game_naive(n_nodes, inside, k, l)
+        assert sum(ind) == k * len(comp) - l, "brute-force component is not tight"
+        cache[key] = comp
+        out.append(comp)
+    return out
+
+
+def _rotate(vec, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * vec[0] - s * vec[1], s * vec[0] + c * vec[1]])
+
+
+def body_bar_matrix(positions, i, j, multiplicity, seed=0, offset=0.3, turn=0.5):
+    """Constraint matrix of frictional disks made generic (SPEC.md section 2, the rank oracle).
+
+    Columns ``(vx, vy, omega)`` per disk.  A contact of multiplicity 2
+    (non-sliding) gives two rows, the relative velocity of the two disks at
+    the contact point along the normal and along the tangent; multiplicity 1
+    (sliding or frictionless) gives the normal row only.  To make the
+    framework generic each row gets its own contact point, moved off the line
+    of centres by up to ``offset`` times the centre distance, and its own
+    direction, turned by a random angle of up to ``turn`` radians.  Open
+    boundaries: ``positions`` are used as they are.
+    """
+    rng = np.random.default_rng(seed)
+    positions = np.asarray(positions, float)
+    rows = []
+    for a, b, m in zip(i, j, multiplicity):
+        ra, rb = positions[a], positions[b]
+        branch = rb - ra
+        dist = math.sqrt(branch @ branch)
+        normal = branch / dist
+        tangent = np.array([-normal[1], normal[0]])
+        for direction in [normal, tangent][:m]:
+            point = ra + 0.5 * branch + offset * dist * rng.uniform(-1, 1, 2)
+            d = _rotate(direction, rng.uniform(-turn, turn))
+            row = np.zeros(3 * len(positions))
+            for node, sign in ((a, 1.0), (b, -1.0)):
+                q = point - positions[node]
+                row[3 * node: 3 * node + 2] += sign * d
+                row[3 * node + 2] += sign * (q[0] * d[1] - q[1] * d[0])
+            rows.append(row)
+    return np.array(rows).reshape(len(rows), 3 * len(positions))
+
+
+def bar_joint_matrix(positions, i, j):
+    """Rigidity matrix of a 2D bar-joint framework: row ``(p_i - p_j)`` at i, ``(p_j - p_i)`` at j."""
+    positions = np.asarray(positions, float)
+    mat = np.zeros((len(i), 2 * len(positions)))
+    for row, (a, b) in enumerate(zip(i, j)):
+        d = positions[a] - positions[b]
+        mat[row, 2 * a: 2 * a + 2] = d
+        mat[row, 2 * b: 2 * b + 2] = -d
+    return mat
+
+
+def numerical_rank_and_null(mat, n_columns, rtol=1e-9):
+    """Rank of ``mat`` by SVD and an orthonormal basis of its null space (columns)."""
+    if mat.shape[0] == 0:
+        return 0, np.eye(n_columns)
+    full = np.zeros((max(mat.shape[0], n_columns), n_columns))
+    full[: mat.shape[0]] = mat
+    _, s, vt = np.linalg.svd(full)
+    tol = rtol * max(s.max(), 1.0)
+    rank = int((s > tol).sum())
+    return rank, vt[rank:].T
+
+
+def moves_rigidly_body(null, positions, members, atol=1e-7):
+    """Do the disks ``members`` move as one rigid body in every null vector (v, omega per disk)?"""
+    members = sorted(members)
+    positions = np.asarray(positions, float)
+    a = members[0]
+    for vec in null.T:
+        wa = vec[3 * a + 2]
+        va = vec[3 * a: 3 * a + 2]
+        for b in members[1:]:
+            q = positions[b] - positions[a]
+            expected = va + wa * np.array([-q[1], q[0]])
+            if abs(vec[3 * b + 2] - wa) > atol or np.abs(vec[3 * b: 3 * b + 2] - expected).max() > atol:
+                return False
+    return True
+
+
+def moves_rigidly_joints(null, positions, members, atol=1e-7):
+    """Do the joints ``members`` keep every mutual distance (to first order) in every null vector?"""
+    members = sorted(members)
+    positions = np.asarray(positions, float)
+    for vec in null.T:
+        for a, b in itertools.combinations(members, 2):
+            d = positions[a] - positions[b]
+            if abs(d @ (vec[2 * a: 2 * a + 2] - vec[2 * b: 2 * b + 2])) > atol:
+                return False
+    return True
+
+
+def partition_of(labels):
+    """Set of frozensets of indices sharing a non-negative label (a label-free view of a partition)."""
+    groups = {}
+    for idx, lab in enumerate(labels):
+        if lab is not None and lab >= 0:
+            groups.setdefault(lab, []).append(idx)
+    return {frozenset(g) for g in groups.values()}
+
+
 # ======================================================================
 # network (contactnet/network/_kernels.py)
 # ======================================================================

@@ -1,0 +1,545 @@
+"""numba kernels of :mod:`contactnet.rigidity`: the (k, l) component pebble game.
+
+Two kernels share the pebble searches below:
+
+* :func:`lower_range_game` for ``0 <= l <= k`` (the (3, 3) body-bar game of
+  frictional disks).  Rigid components are vertex-disjoint there, so a
+  component is *contracted* into one node (union-find over particles) that
+  holds ``l`` pebbles: its internal edges leave the search graph for good, an
+  edge inside a component is rejected by two ``find`` calls, and a search
+  crosses a component of any size in one step.
+* :func:`upper_range_game` for ``k < l < 2k`` (the (2, 3) bar-joint game).
+  Components can share one vertex (a hinge), so they cannot be contracted;
+  each vertex keeps the list of components it belongs to, an edge whose ends
+  share a component is rejected without a search, and every new component is
+  marked once, right after the edge that creates it.
+
+All searches are iterative (explicit stacks).  Kernels take arrays only.
+Notation: a *copy* is one edge of the multigraph (a non-sliding contact is two
+copies); ``ci[c], cj[c]`` are its particles; ``tail_i[c]`` says whether the
+pebble covering an accepted copy comes from the node of ``ci[c]`` (else from
+the node of ``cj[c]``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._numba import njit
+
+IN_COMPONENT = 1
+CAN_REACH_PEBBLE = 2
+
+
+@njit
+def _find(parent, x):
+    """Root of ``x`` with path halving (no recursion)."""
+    while parent[x] != x:
+        parent[x] = parent[parent[x]]
+        x = parent[x]
+    return x
+
+
+@njit
+def _head(c, ci, cj, tail_i, parent):
+    """Node the accepted copy ``c`` points to."""
+    if tail_i[c]:
+        return _find(parent, cj[c])
+    return _find(parent, ci[c])
+
+
+@njit
+def _tail(c, ci, cj, tail_i, parent):
+    """Node whose pebble covers the accepted copy ``c``."""
+    if tail_i[c]:
+        return _find(parent, ci[c])
+    return _find(parent, cj[c])
+
+
+@njit
+def _find_pebble(root, pin_a, pin_b, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter,
+                 stack_node, stack_pos):
+    """Depth-first search from ``root`` for a free pebble not on ``pin_a``/``pin_b``.
+
+    On success the path is reversed so that ``root`` gains one free pebble and
+    True is returned; the pinned nodes may be walked through but never give
+    their pebbles.  Iterative, O(nodes visited * k).
+    """
+    counter[0] += 1
+    s = counter[0]
+    stamp[root] = s
+    depth = 0
+    stack_node[0] = root
+    stack_pos[0] = 0
+    while depth >= 0:
+        x = stack_node[depth]
+        p = stack_pos[depth]
+        if p >= outc[x]:
+            depth -= 1
+            continue
+        stack_pos[depth] = p + 1
+        c = out_edge[x, p]
+        y = _head(c, ci, cj, tail_i, parent)
+        if stamp[y] == s:
+            continue
+        stamp[y] = s
+        if free[y] > 0 and y != pin_a and y != pin_b:
+            # y takes over copy c; every node on the path takes over the copy leading to it
+            out_edge[y, outc[y]] = c
+            outc[y] += 1
+            free[y] -= 1
+            tail_i[c] = not tail_i[c]
+            d = depth
+            while d > 0:
+                prev = out_edge[stack_node[d - 1], stack_pos[d - 1] - 1]
+                out_edge[stack_node[d], stack_pos[d] - 1] = prev
+                tail_i[prev] = not tail_i[prev]
+                d -= 1
+            idx = stack_pos[0] - 1
+            outc[root] -= 1
+            out_edge[root, idx] = out_edge[root, outc[root]]
+            free[root] += 1
+            return True
+        depth += 1
+        stack_node[depth] = y
+        stack_pos[depth] = 0
+    return False
+
+
+@njit
+def _gather(a, b, target, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node, stack_pos):
+    """Move free pebbles onto nodes ``a`` and ``b`` until they hold ``target``; False if impossible.
+
+    When it fails, the nodes reachable from ``a`` and ``b`` hold no free
+    pebble besides those on ``a`` and ``b`` (a failed search from one end never
+    becomes successful after the other end's path reversal, which stays outside
+    the first end's reach).
+    """
+    a_open = True
+    b_open = True
+    while free[a] + free[b] < target:
+        if a_open:
+            if outc[a] > 0 and _find_pebble(a, a, b, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter,
+                                            stack_node, stack_pos):
+                continue
+            a_open = False
+        if b_open:
+            if outc[b] > 0 and _find_pebble(b, a, b, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter,
+                                            stack_node, stack_pos):
+                continue
+            b_open = False
+        if not a_open and not b_open:
+            return False
+    return True
+
+
+@njit
+def _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node):
+    """Nodes reachable from ``a`` or ``b`` along accepted copies, written to ``buf``; returns their number."""
+    counter[0] += 1
+    s = counter[0]
+    m = 0
+    top = 0
+    stamp[a] = s
+    buf[m] = a
+    m += 1
+    stack_node[top] = a
+    top += 1
+    if stamp[b] != s:
+        stamp[b] = s
+        buf[m] = b
+        m += 1
+        stack_node[top] = b
+        top += 1
+    while top > 0:
+        top -= 1
+        x = stack_node[top]
+        for p in range(outc[x]):
+            y = _head(out_edge[x, p], ci, cj, tail_i, parent)
+            if stamp[y] != s:
+                stamp[y] = s
+                buf[m] = y
+                m += 1
+                stack_node[top] = y
+                top += 1
+    return m
+
+
+@njit
+def _complete_component(a, b, m, buf, parent, free, outc, out_edge, ci, cj, tail_i, indep, inc_ptr, inc_copy,
+                        mem_next, stamp, counter, det_stamp, det_state, det_counter, stack_node, stack_pos, visit):
+    """Grow the closed set ``buf[:m]`` (``a`` and ``b`` pinned) to every node that cannot reach a free pebble.
+
+    ``buf[:m]`` must be the reach of ``a`` and ``b`` after a failed gathering
+    of ``l + 1`` pebbles.  The nodes outside it that belong to the same rigid
+    component are those whose every path of accepted copies ends inside it:
+    they are found by scanning the in-copies of the component (reverse search)
+    and testing each new tail by a forward search, each node classified at
+    most once as inside; returns the new size.  Lee & Streinu's component
+    detection, iterative.
+    """
+    det_counter[0] += 1
+    det = det_counter[0]
+    for q in range(m):
+        det_stamp[buf[q]] = det
+        det_state[buf[q]] = IN_COMPONENT
+    q = 0
+    while q < m:
+        x = buf[q]
+        q += 1
+        p = x
+        while p >= 0:
+            for t in range(inc_ptr[p], inc_ptr[p + 1]):
+                c = inc_copy[t]
+                if not indep[c]:
+                    continue
+                if _head(c, ci, cj, tail_i, parent) != x:
+                    continue
+                w = _tail(c, ci, cj, tail_i, parent)
+                if w == x or det_stamp[w] == det:
+                    continue
+                # forward search from w: does it reach a free pebble (not on a, b)?
+                counter[0] += 1
+                s = counter[0]
+                stamp[w] = s
+                n_vis = 0
+                visit[n_vis] = w
+                n_vis += 1
+                found = free[w] > 0
+                depth = 0
+                stack_node[0] = w
+                stack_pos[0] = 0
+                while depth >= 0 and not found:
+                    y = stack_node[depth]
+                    pos = stack_pos[depth]
+                    if pos >= outc[y]:
+                        depth -= 1
+                        continue
+                    stack_pos[depth] = pos + 1
+                    z = _head(out_edge[y, pos], ci, cj, tail_i, parent)
+                    if stamp[z] == s:
+                        continue
+                    stamp[z] = s
+                    if det_stamp[z] == det:
+                        if det_state[z] == IN_COMPONENT:
+                            continue
+                        found = True
+                        break
+                    if free[z] > 0 and z != a and z != b:
+                        det_stamp[z] = det
+                        det_state[z] = CAN_REACH_PEBBLE
+                        found = True
+                        break
+                    visit[n_vis] = z
+                    n_vis += 1
+                    depth += 1
+                    stack_node[depth] = z
+                    stack_pos[depth] = 0
+                if found:
+                    # the nodes on the current path reach the pebble; the others stay unclassified
+                    for d in range(depth + 1):
+                        det_stamp[stack_node[d]] = det
+                        det_state[stack_node[d]] = CAN_REACH_PEBBLE
+                    det_stamp[w] = det
+                    det_state[w] = CAN_REACH_PEBBLE
+                else:
+                    for v in range(n_vis):
+                        det_stamp[visit[v]] = det
+                        det_state[visit[v]] = IN_COMPONENT
+                        buf[m] = visit[v]
+                        m += 1
+            p = mem_next[p]
+    return m
+
+
+@njit
+def _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last):
+    """Contract the closed tight set of nodes ``buf[:m]`` into one node holding ``l`` pebbles."""
+    r = buf[0]
+    for q in range(1, m):
+        if size[buf[q]] > size[r]:
+            r = buf[q]
+    total_free = 0
+    for q in range(m):
+        x = buf[q]
+        total_free += free[x]
+        if x != r:
+            parent[x] = r
+            size[r] += size[x]
+            mem_next[mem_last[r]] = x
+            mem_last[r] = mem_last[x]
+    free[r] = total_free  # == l: a closed tight set keeps exactly l free pebbles
+    outc[r] = 0           # closed: every copy leaving a member ends inside
+    return r
+
+
+@njit
+def lower_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, root_out, free_out):
+    """(k, l) component pebble game for ``0 <= l <= k`` with contracted components.
+
+    Parameters
+    ----------
+    n : int
+        Number of nodes.
+    ci, cj : int64 (C,)
+        Endpoints of each edge copy, processed in this order (``ci != cj``).
+    k, l : int
+        Pebbles per node and the sparsity constant.
+    inc_ptr, inc_copy : int64 (n + 1,), (2C,)
+        CSR incidence: the copies touching each node.
+    indep : bool (C,)
+        Output: copy accepted as independent.
+    root_out : int64 (n,)
+        Output: representative node of each node's final component (nodes in
+        no component of two or more nodes are their own).
+    free_out : int64 (n,)
+        Output: free pebbles held by each component, at its representative.
+
+    Notes
+    -----
+    Counting pass: an edge copy whose ends are in one component is redundant
+    (two ``find`` calls).  Otherwise ``l + 1`` pebbles are gathered on the two
+    component nodes; if that fails the reach of the ends is a closed tight set
+    (a component missed earlier) and is contracted, else the copy is accepted
+    and, when the ends can no longer collect ``l + 1`` pebbles, the reach is
+    the new tight set and is contracted at once.  Contraction is exact in the
+    lower range: with ``K`` tight, a set ``S`` containing ``K`` is sparse iff
+    ``S / K`` is sparse for a node of capacity ``l`` in place of ``K``.  A final
+    pass over the accepted copies between different nodes completes every
+    component to maximality (the nodes that cannot reach a free pebble, Lee &
+    Streinu's detection), each component detected once.
+    """
+    n_copies = ci.shape[0]
+    parent = np.arange(n)
+    size = np.ones(n, np.int64)
+    free = np.full(n, k, np.int64)
+    outc = np.zeros(n, np.int64)
+    out_edge = np.full((n, max(k, 1)), -1, np.int64)
+    tail_i = np.zeros(n_copies, np.bool_)
+    mem_next = np.full(n, -1, np.int64)
+    mem_last = np.arange(n)
+    stamp = np.zeros(n, np.int64)
+    counter = np.zeros(1, np.int64)
+    det_stamp = np.zeros(n, np.int64)
+    det_state = np.zeros(n, np.int64)
+    det_counter = np.zeros(1, np.int64)
+    stack_node = np.empty(n + 1, np.int64)
+    stack_pos = np.empty(n + 1, np.int64)
+    buf = np.empty(n + 1, np.int64)
+    visit = np.empty(n + 1, np.int64)
+    for c in range(n_copies):
+        indep[c] = False
+        a = _find(parent, ci[c])
+        b = _find(parent, cj[c])
+        if a == b:
+            continue
+        if not _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
+                       stack_pos):
+            m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
+            _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
+            continue
+        indep[c] = True
+        if free[a] > 0:
+            tail_i[c] = True
+            out_edge[a, outc[a]] = c
+            outc[a] += 1
+            free[a] -= 1
+        else:
+            tail_i[c] = False
+            out_edge[b, outc[b]] = c
+            outc[b] += 1
+            free[b] -= 1
+        if free[a] + free[b] <= l:
+            if not _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
+                           stack_pos):
+                m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
+                _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
+    # completion: every maximal component, detected from one of its inter-node copies
+    for c in range(n_copies):
+        if not indep[c]:
+            continue
+        a = _find(parent, ci[c])
+        b = _find(parent, cj[c])
+        if a == b:
+            continue
+        if _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node, stack_pos):
+            continue
+        m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
+        m = _complete_component(a, b, m, buf, parent, free, outc, out_edge, ci, cj, tail_i, indep, inc_ptr, inc_copy,
+                                mem_next, stamp, counter, det_stamp, det_state, det_counter, stack_node, stack_pos,
+                                visit)
+        _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
+    for x in range(n):
+        r = _find(parent, x)
+        root_out[x] = r
+        free_out[x] = free[x] if r == x else 0
+
+
+# ----------------------------------------------------------------------
+# upper range: components share at most one vertex
+
+
+@njit
+def _cfind(cparent, x):
+    while cparent[x] != x:
+        cparent[x] = cparent[cparent[x]]
+        x = cparent[x]
+    return x
+
+
+@njit
+def _shared_component(u, v, lst_head, pool_comp, pool_next, cparent):
+    """A component containing both ``u`` and ``v``, or -1 (scans the two short lists)."""
+    e = lst_head[u]
+    while e >= 0:
+        r = _cfind(cparent, pool_comp[e])
+        f = lst_head[v]
+        while f >= 0:
+            if _cfind(cparent, pool_comp[f]) == r:
+                return r
+            f = pool_next[f]
+        e = pool_next[e]
+    return -1
+
+
+@njit
+def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_out):
+    """(k, l) component pebble game for ``k < l < 2k`` (components may share one vertex).
+
+    Parameters
+    ----------
+    n : int
+        Number of nodes.
+    ci, cj : int64 (C,)
+        Endpoints of each edge copy, processed in order (``ci != cj``).
+    k, l : int
+    inc_ptr, inc_copy : int64 (n + 1,), (2C,)
+        CSR incidence of copies per node.
+    indep : bool (C,)
+        Output: copy accepted as independent.
+    label_out : int64 (C,)
+        Output: component id of each copy (-1 when in none); ids are arbitrary.
+    free_out : int64 (n,)
+        Output: free pebbles per node.
+
+    Notes
+    -----
+    A copy whose ends share a component is rejected by scanning the two
+    vertices' component lists (no search).  After accepting a copy, if its ends
+    cannot collect ``l + 1`` pebbles a new component is detected (the vertices
+    that cannot reach a free pebble with ``l`` pinned on the ends), the older
+    components with two or more vertices inside it are merged into it, and
+    each of its vertices records it.  Marking a component costs O(its size);
+    without contraction a large rigid cluster is re-marked as it grows, so the
+    worst case is O(N * E) (the lower-range kernel has no such cost).
+    """
+    n_copies = ci.shape[0]
+    parent = np.arange(n)  # never merged: searches reuse the contracted-graph routines
+    free = np.full(n, k, np.int64)
+    outc = np.zeros(n, np.int64)
+    out_edge = np.full((n, k), -1, np.int64)
+    tail_i = np.zeros(n_copies, np.bool_)
+    mem_next = np.full(n, -1, np.int64)
+    stamp = np.zeros(n, np.int64)
+    counter = np.zeros(1, np.int64)
+    det_stamp = np.zeros(n, np.int64)
+    det_state = np.zeros(n, np.int64)
+    det_counter = np.zeros(1, np.int64)
+    stack_node = np.empty(n + 1, np.int64)
+    stack_pos = np.empty(n + 1, np.int64)
+    buf = np.empty(n + 1, np.int64)
+    visit = np.empty(n + 1, np.int64)
+    n_comp_max = n_copies + 1
+    cparent = np.arange(n_comp_max)
+    cstamp = np.full(n_comp_max, -1, np.int64)
+    ccount = np.zeros(n_comp_max, np.int64)
+    n_comp = 0
+    pool_size = 2 * n_copies + 8
+    pool_comp = np.empty(pool_size, np.int64)
+    pool_next = np.empty(pool_size, np.int64)
+    for e in range(pool_size - 1):
+        pool_next[e] = e + 1
+    pool_next[pool_size - 1] = -1
+    pool_free = 0
+    lst_head = np.full(n, -1, np.int64)
+    for c in range(n_copies):
+        label_out[c] = -1
+        indep[c] = False
+    for c in range(n_copies):
+        u = ci[c]
+        v = cj[c]
+        r = _shared_component(u, v, lst_head, pool_comp, pool_next, cparent)
+        if r >= 0:
+            label_out[c] = r
+            continue
+        accepted = _gather(u, v, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
+                           stack_pos)
+        if accepted:
+            indep[c] = True
+            if free[u] > 0:
+                tail_i[c] = True
+                out_edge[u, outc[u]] = c
+                outc[u] += 1
+                free[u] -= 1
+            else:
+                tail_i[c] = False
+                out_edge[v, outc[v]] = c
+                outc[v] += 1
+                free[v] -= 1
+            if free[u] + free[v] > l:
+                continue
+            if _gather(u, v, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
+                       stack_pos):
+                continue
+        # u and v now lie in a new (or, defensively, an unrecorded) component
+        m = _reach(u, v, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
+        m = _complete_component(u, v, m, buf, parent, free, outc, out_edge, ci, cj, tail_i, indep, inc_ptr, inc_copy,
+                                mem_next, stamp, counter, det_stamp, det_state, det_counter, stack_node, stack_pos,
+                                visit)
+        cn = n_comp
+        n_comp += 1
+        # older components with two or more vertices in the new one lie inside it
+        for q in range(m):
+            e = lst_head[buf[q]]
+            while e >= 0:
+                rr = _cfind(cparent, pool_comp[e])
+                if rr != cn:
+                    if cstamp[rr] != cn:
+                        cstamp[rr] = cn
+                        ccount[rr] = 0
+                    ccount[rr] += 1
+                    if ccount[rr] == 2:
+                        cparent[rr] = cn
+                e = pool_next[e]
+        for q in range(m):
+            x = buf[q]
+            prev = -1
+            e = lst_head[x]
+            while e >= 0:
+                nxt = pool_next[e]
+                if _cfind(cparent, pool_comp[e]) == cn:
+                    if prev < 0:
+                        lst_head[x] = nxt
+                    else:
+                        pool_next[prev] = nxt
+                    pool_next[e] = pool_free
+                    pool_free = e
+                else:
+                    prev = e
+                e = nxt
+            e = pool_free
+            pool_free = pool_next[e]
+            pool_comp[e] = cn
+            pool_next[e] = lst_head[x]
+            lst_head[x] = e
+            for p in range(outc[x]):
+                cc = out_edge[x, p]
+                if label_out[cc] < 0:
+                    label_out[cc] = cn
+        if not accepted:
+            label_out[c] = cn
+    for c in range(n_copies):
+        if label_out[c] >= 0:
+            label_out[c] = _cfind(cparent, label_out[c])
+    for x in range(n):
+        free_out[x] = free[x]
