@@ -65,7 +65,8 @@ def species_counts(n: int, size_ratio: float, small_area_fraction: float) -> tup
     return n_small, n - n_small
 
 
-def initial_state(config: SimulationConfig, max_iterations: int = 20000) -> InitialState:
+def initial_state(config: SimulationConfig, rng: np.random.Generator | None = None,
+                  max_iterations: int = 20000) -> InitialState:
     """Random bidisperse disks at area fraction ``phi`` with no overlap.
 
     Uniform random centres from ``numpy.random.default_rng(seed)``, then
@@ -75,6 +76,8 @@ def initial_state(config: SimulationConfig, max_iterations: int = 20000) -> Init
     Parameters
     ----------
     config : SimulationConfig
+    rng : numpy.random.Generator, optional
+        Source of randomness; default ``numpy.random.default_rng(config.seed)``.
     max_iterations : int
         Push iterations before giving up.
 
@@ -99,7 +102,8 @@ def initial_state(config: SimulationConfig, max_iterations: int = 20000) -> Init
     area = float(np.sum(np.pi * radii ** 2)) / config.phi
     ly = np.sqrt(area / config.aspect_ratio)
     lx = area / ly
-    rng = np.random.default_rng(config.seed)
+    if rng is None:
+        rng = np.random.default_rng(config.seed)
     order = rng.permutation(n)
     radii = radii[order]
     species = species[order]
@@ -119,8 +123,9 @@ def initial_state(config: SimulationConfig, max_iterations: int = 20000) -> Init
     else:
         raise SimulationError(f"could not remove the overlaps of {n} disks at phi = {config.phi} in "
                               f"{max_iterations} iterations; lower phi")
-    i, j, b = search.pairs(positions, 0.0)
-    gaps = np.sqrt(np.einsum("ij,ij->i", b, b)) - radii[i] - radii[j] if len(i) else np.array([np.inf])
+    near = NeighbourSearch(lx, ly, radii, 0.5 * config.size_ratio)
+    i, j, b = near.pairs(positions, 0.0)
+    gaps = np.sqrt(np.einsum("ij,ij->i", b, b)) - radii[i] - radii[j]
     min_gap = float(gaps.min()) if len(gaps) else float("inf")
     if min_gap < 0:
         raise SimulationError(f"initial state still has an overlap of {-min_gap:g}")

@@ -73,6 +73,8 @@ class StepData:
     stress_repulsive: np.ndarray
     residual: float
     velocity_parts: tuple
+    keys: np.ndarray               # i * N + j of the pairs
+    stretch: np.ndarray            # tangential stretch (capped) of the pairs
 
 
 class Engine:
@@ -161,6 +163,7 @@ class Engine:
         blocks = np.empty((m, 6, 6))
         _kernels.pair_blocks(i, j, self.radii, gaps, normals, in_contact, cfg.delta, cfg.contact_relaxation,
                              self.kn, blocks)
+        self.last_blocks = blocks
         self.solver.factorize(i, j, blocks, self.radii)
         rhs = self._rhs
         _kernels.affine_rhs(n, i, j, b, blocks, rhs[:, 0])
@@ -229,17 +232,20 @@ class Engine:
         if rate > 0 and rate * dt > max_strain_step:
             dt = max_strain_step / rate
         data = StepData(i, j, b, gaps, normals, in_contact, cstate, fn_spring, fn_spring + fn_dash, ft, fr, lub,
-                        rate, dt, q, stress_h, stress_c, stress_r, residual, (q_h, q_c, q_r))
+                        rate, dt, q, stress_h, stress_c, stress_r, residual, (q_h, q_c, q_r), keys, stretch)
         if advance:
-            self.advance(state, data, i, j, keys, stretch)
+            self.advance(state, data)
         return data
 
-    def advance(self, state: EngineState, data: StepData, i, j, keys, stretch):
-        """Euler move of positions and stretches by ``data.dt``."""
+    def advance(self, state: EngineState, data: StepData):
+        """Euler move of positions and stretches by ``data.dt`` (forward
+        Euler, as LF-DEM without Brownian forces)."""
         dt = data.dt
         rate = data.rate
-        _kernels.update_stretch(i, j, data.normals, self.radii, data.in_contact, data.q, rate, data.branch, dt,
-                                stretch)
+        stretch = data.stretch.copy()
+        keys = data.keys
+        _kernels.update_stretch(data.i, data.j, data.normals, self.radii, data.in_contact, data.q, rate,
+                                data.branch, dt, stretch)
         new_strain = state.strain + rate * dt
         _kernels.advance_positions(state.positions, data.q, rate, dt, self.lx, self.ly, self.tilt(new_strain))
         frictional = data.in_contact & ((data.state == 1) | (data.state == 2))

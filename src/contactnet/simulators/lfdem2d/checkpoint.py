@@ -1,0 +1,112 @@
+"""Atomic checkpoints of a run (temporary file + ``os.replace``)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+
+import numpy as np
+
+from contactnet.errors import FormatError
+
+from .integrator import EngineState
+
+__all__ = ["checkpoint_path", "write_checkpoint", "read_checkpoint"]
+
+_VERSION = 1
+
+
+def checkpoint_path(store_path) -> str:
+    """The checkpoint file that belongs to a store: ``<store>.checkpoint.npz``."""
+    return os.fspath(store_path) + ".checkpoint.npz"
+
+
+def write_checkpoint(path, state: EngineState, *, config: dict, rng_state: dict, n_frames: int,
+                     table_rows: dict, schedule: dict, radii: np.ndarray, species: np.ndarray,
+                     lx: float, ly: float) -> None:
+    """Write a checkpoint atomically.
+
+    The arrays go to a temporary file in the same folder, which is fsynced
+    and then renamed over ``path`` with :func:`os.replace`: a kill at any
+    moment leaves either the previous checkpoint or the new one, never a
+    partial file.
+
+    Parameters
+    ----------
+    path : str
+    state : EngineState
+        Positions, contact keys and tangential stretches, strain, time, step.
+    config : dict
+        ``SimulationConfig.to_dict()``.
+    rng_state : dict
+        ``numpy.random.Generator.bit_generator.state``.
+    n_frames : int
+        Frames of the store written when the checkpoint was taken.
+    table_rows : dict of str to int
+        Rows of each table at that moment.
+    schedule : dict
+        Output bookkeeping (next frame / row indices, target strain, ...).
+    radii, species : numpy.ndarray, shape (N,)
+    lx, ly : float
+    """
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    meta = {"version": _VERSION, "config": config, "rng_state": rng_state, "n_frames": int(n_frames),
+            "table_rows": {k: int(v) for k, v in table_rows.items()}, "schedule": schedule,
+            "strain": state.strain, "time": state.time, "step": int(state.step),
+            "jammed_time": state.jammed_time, "lx": float(lx), "ly": float(ly)}
+    fd, tmp = tempfile.mkstemp(prefix=".ckpt-", suffix=".npz", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, positions=state.positions, contact_keys=state.contact_keys,
+                     contact_stretch=state.contact_stretch, radii=radii, species=species,
+                     meta=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    try:  # make the rename durable
+        dfd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(dfd)
+        finally:
+            os.close(dfd)
+    except OSError:  # pragma: no cover - platform without directory fsync
+        pass
+
+
+def read_checkpoint(path):
+    """Read a checkpoint written by :func:`write_checkpoint`.
+
+    Returns
+    -------
+    state : EngineState
+    meta : dict
+        Everything else (config, rng state, store counts, schedule, box).
+    arrays : dict
+        ``radii`` and ``species``.
+
+    Raises
+    ------
+    FormatError
+        Missing or unreadable file.
+    """
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise FormatError("no checkpoint to resume from (run without resume first)", path)
+    try:
+        with np.load(path) as z:
+            meta = json.loads(bytes(z["meta"]).decode())
+            state = EngineState(np.array(z["positions"]), float(meta["strain"]), float(meta["time"]),
+                                int(meta["step"]), np.array(z["contact_keys"]), np.array(z["contact_stretch"]),
+                                float(meta["jammed_time"]))
+            arrays = {"radii": np.array(z["radii"]), "species": np.array(z["species"])}
+    except (OSError, ValueError, KeyError) as exc:
+        raise FormatError(f"unreadable checkpoint ({exc})", path) from None
+    if meta.get("version") != _VERSION:
+        raise FormatError(f"checkpoint version {meta.get('version')} is not supported (expected {_VERSION})", path)
+    return state, meta, arrays
