@@ -149,12 +149,12 @@ def test_to_networkx_attributes_and_agreement_with_networkx_algorithms():
     state = c.state.copy()
     state[::7] = 0
     state[3::7] = 3
-    snap = snap.replace(species=np.arange(900) % 2,
+    snap = snap.replace(species=np.arange(900) % 2, ids=np.arange(900) + 100,
                         contacts=c.replace(state=state, normal_force=fn, tangential_force=ft))
     g = to_networkx(snap)
     net = frictional_network(snap)
     assert g.number_of_nodes() == 900 and g.number_of_edges() == net.n_edges
-    assert g.nodes[5]["radius"] == 0.5 and g.nodes[5]["species"] == 1
+    assert g.nodes[5]["radius"] == 0.5 and g.nodes[5]["species"] == 1 and g.nodes[5]["id"] == 105
     assert g.nodes[5]["position"] == tuple(snap.positions[5])
     for a, b, attrs in g.edges(data=True):
         k = attrs["contact"]
@@ -178,7 +178,8 @@ def test_to_networkx_without_optional_fields_derives_branch_vectors():
     g = to_networkx(snap)
     assert g.number_of_edges() == 48
     _, _, attrs = next(iter(g.edges(data=True)))
-    assert "state" not in attrs and "normal_force" not in attrs
+    assert attrs["state"] is None and attrs["normal_force"] is None and attrs["tangential_force"] is None
+    assert g.nodes[0]["species"] is None and g.nodes[0]["id"] is None and g.nodes[0]["radius"] == 0.5
     assert np.linalg.norm(attrs["branch"]) == pytest.approx(1.0)
 
 

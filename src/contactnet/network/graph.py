@@ -232,15 +232,18 @@ def to_networkx(snapshot: Snapshot, include_sliding: bool = False, all_contacts:
     -------
     networkx.Graph
         Nodes ``0 .. N-1`` (all particles, isolated ones too) with
-        attributes ``radius`` (float), ``position`` (tuple of d floats) and,
-        when the snapshot has them, ``species`` (int) and ``id`` (source id).
-        Edges with attributes ``contact`` (row in ``snapshot.contacts``),
-        ``branch`` (tuple, ``r_j - r_i`` for the stored ``(i, j)`` order) and,
-        when the source gives them, ``state`` (int 0..3), ``normal_force``
-        (float, positive repulsive) and ``tangential_force`` (tuple, BY j ON i
-        for the contact's own ``(i, j)`` order, see ``contact_i``).
-        ``contact_i`` is the particle the stored vectors refer to as ``i``:
-        networkx does not keep edge direction.
+        attributes ``radius`` (float), ``position`` (tuple of d floats),
+        ``species`` (int) and ``id`` (the source's particle id).  Edges with
+        attributes ``contact`` (row in ``snapshot.contacts``), ``state`` (int
+        0..3), ``normal_force`` (float, positive repulsive),
+        ``tangential_force`` (tuple, BY ``contact_i`` 's partner ON
+        ``contact_i``) and ``branch`` (tuple, ``r_j - r_i`` from
+        ``contact_i``); ``contact_i`` is the particle the contact stores as
+        ``i``, because networkx does not keep edge direction.  Every key is
+        always present, set to ``None`` where the snapshot does not carry
+        that quantity (``state`` is ``None`` for a contact list without
+        states, even though the frictional graph then counts every contact
+        as non-sliding); drop the ``None`` values before writing GraphML.
 
     Raises
     ------
@@ -269,29 +272,18 @@ def to_networkx(snapshot: Snapshot, include_sliding: bool = False, all_contacts:
     radii = snapshot.radii.tolist()
     species = None if snapshot.species is None else snapshot.species.tolist()
     ids = None if snapshot.ids is None else snapshot.ids.tolist()
-    nodes = []
-    for k in range(n):
-        attrs = {"radius": radii[k], "position": pos[k]}
-        if species is not None:
-            attrs["species"] = species[k]
-        if ids is not None:
-            attrs["id"] = ids[k]
-        nodes.append((k, attrs))
-    g.add_nodes_from(nodes)
-    columns = {"branch": [tuple(b) for b in branch_vectors_of(snapshot, rows).tolist()]}
-    if c.state is not None:
-        columns["state"] = c.state[rows].tolist()
-    if c.normal_force is not None:
-        columns["normal_force"] = c.normal_force[rows].tolist()
-    if c.tangential_force is not None:
-        columns["tangential_force"] = [tuple(f) for f in c.tangential_force[rows].tolist()]
+    g.add_nodes_from((k, {"radius": radii[k], "position": pos[k],
+                          "species": None if species is None else species[k],
+                          "id": None if ids is None else ids[k]}) for k in range(n))
+    m = len(rows)
+    none = [None] * m
+    branch = [tuple(b) for b in branch_vectors_of(snapshot, rows).tolist()]
+    state = none if c.state is None else c.state[rows].tolist()
+    fn = none if c.normal_force is None else c.normal_force[rows].tolist()
+    ft = none if c.tangential_force is None else [tuple(f) for f in c.tangential_force[rows].tolist()]
     ii = c.i[rows].tolist()
     jj = c.j[rows].tolist()
-    edges = []
-    for e, row in enumerate(rows.tolist()):
-        attrs = {"contact": row, "contact_i": ii[e]}
-        for key, values in columns.items():
-            attrs[key] = values[e]
-        edges.append((ii[e], jj[e], attrs))
-    g.add_edges_from(edges)
+    g.add_edges_from((ii[e], jj[e], {"contact": row, "contact_i": ii[e], "state": state[e], "normal_force": fn[e],
+                                     "tangential_force": ft[e], "branch": branch[e]})
+                     for e, row in enumerate(rows.tolist()))
     return g
