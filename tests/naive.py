@@ -540,3 +540,22 @@ def psi_naive(neighbour_vectors, k):
 # ======================================================================
 # simulators (contactnet/simulators/lfdem2d/_kernels.py)
 # ======================================================================
+
+
+# ======================================================================
+# io: LAMMPS text parsing (contactnet/io/_lammps_kernels.py)
+# ======================================================================
+
+
+def lammps_table(text, n_rows, int_columns=()):
+    """Rows of a LAMMPS dump table by ``str.split`` and ``float``/``int``: one list per row.
+
+    ``text`` holds exactly ``n_rows`` lines of whitespace-separated fields.
+    """
+    rows = text.splitlines()
+    assert len(rows) >= n_rows
+    out = []
+    for line in rows[:n_rows]:
+        fields = line.split()
+        out.append([int(f) if k in int_columns else float(f) for k, f in enumerate(fields)])
+    return out

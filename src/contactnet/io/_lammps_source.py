@@ -10,9 +10,9 @@ plus the longest line, independent of the file size.
 from __future__ import annotations
 
 import bz2
-import gzip
 import lzma
 import os
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -49,6 +49,57 @@ def _sniff(path: Path) -> str:
     return "plain"
 
 
+class _Decompressor:
+    """``readinto`` over a compressed file that keeps every byte decompressed before a cut.
+
+    ``gzip.GzipFile`` and friends raise ``EOFError`` on a truncated stream and
+    drop what the failing call had already decompressed; this reader
+    decompresses chunk by chunk so that a cut file yields its complete
+    frames.  Concatenated members (``cat a.gz b.gz``) are followed.
+    ``truncated`` is set when the stream ends before its end marker.
+    """
+
+    def __init__(self, path, kind):
+        self.raw = open(path, "rb")
+        self.kind = kind
+        self.pending = bytearray()
+        self.truncated = False
+        self._new()
+
+    def _new(self):
+        if self.kind == "gzip":
+            self.dec = zlib.decompressobj(16 + zlib.MAX_WBITS)
+        elif self.kind == "bz2":
+            self.dec = bz2.BZ2Decompressor()
+        else:
+            self.dec = lzma.LZMADecompressor()
+
+    def readinto(self, view):
+        want = len(view)
+        while len(self.pending) < want:
+            chunk = self.raw.read(1 << 20)
+            if not chunk:
+                if not self.dec.eof:
+                    self.truncated = True
+                break
+            while chunk:
+                out = self.dec.decompress(chunk)
+                self.pending += out
+                if self.dec.eof:
+                    chunk = self.dec.unused_data
+                    if chunk:
+                        self._new()
+                else:
+                    chunk = b""
+        n = min(want, len(self.pending))
+        view[:n] = self.pending[:n]
+        del self.pending[:n]
+        return n
+
+    def close(self):
+        self.raw.close()
+
+
 def open_binary(path):
     """Open ``path`` for binary reading, decompressing gzip/bz2/xz/zstd.
 
@@ -69,12 +120,8 @@ def open_binary(path):
     if by_suffix is not None and by_suffix != kind:
         raise FormatError(f"the name ends in '{path.suffix}' (expected {by_suffix} data) but the file's first bytes "
                           f"are {'not compressed' if kind == 'plain' else kind + ' data'}", path, 1)
-    if kind == "gzip":
-        return gzip.open(path, "rb"), kind
-    if kind == "bz2":
-        return bz2.open(path, "rb"), kind
-    if kind == "xz":
-        return lzma.open(path, "rb"), kind
+    if kind in ("gzip", "bz2", "xz"):
+        return _Decompressor(path, kind), kind
     if kind == "zstd":
         try:
             import zstandard
@@ -130,10 +177,7 @@ class ByteSource:
         view = memoryview(self.buf)[self.end:self.end + self.block]
         try:
             n = self.fh.readinto(view)
-        except EOFError:
-            # a compressed stream cut short: what was decompressed is kept
-            n = 0
-        except OSError as exc:
+        except (OSError, EOFError, zlib.error, lzma.LZMAError) as exc:
             raise FormatError(f"cannot decompress ({self.compression}): {exc}", self.path, self.line) from None
         if not n:
             self.eof = True
@@ -153,6 +197,11 @@ class ByteSource:
             if not self._read_more():
                 return self.pos < self.end
         return True
+
+    @property
+    def stream_truncated(self) -> bool:
+        """True when a compressed stream ended before its end-of-stream marker."""
+        return bool(getattr(self.fh, "truncated", False))
 
     def at_eof(self) -> bool:
         return not self._ensure()

@@ -234,6 +234,9 @@ class _DumpStream:
                     self._truncated(exc.message, exc.line)
                     return
                 if header is None:
+                    if src.stream_truncated:
+                        self._truncated("the compressed stream ends before its end-of-stream marker (the last frame "
+                                        "may be incomplete)", src.line)
                     return
                 columns = header.columns or _BARE_ATOM_COLUMNS.get(self._peek_width(src), ())
                 if columns != layout_columns:

@@ -257,6 +257,9 @@ class _LocalStream:
                     self._truncated(exc.message, exc.line)
                     return
                 if header is None:
+                    if src.stream_truncated:
+                        self._truncated("the compressed stream ends before its end-of-stream marker (the last frame "
+                                        "may be incomplete)", src.line)
                     return
                 if header.columns != header_cols:
                     if header_cols is not None and self.columns is not None:
