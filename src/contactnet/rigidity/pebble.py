@@ -80,7 +80,9 @@ class PebbleGameResult:
     edge_component : numpy.ndarray of int64, shape (E,)
         Maximal rigid component (tight sub-multigraph on two or more nodes:
         ``k n' - l`` independent edges on its ``n'`` nodes) containing each
-        edge, -1 for edges in none.  Ids are canonical: components are
+        edge, -1 for edges in none (and for edges of multiplicity 0).  For
+        ``l = 0``, where disjoint tight sets have a tight union, the connected
+        tight pieces are reported.  Ids are canonical: components are
         numbered by their smallest edge ``(min(i, j), max(i, j))`` in
         lexicographic order, so the first component holds the smallest node.
     n_components : int
@@ -227,7 +229,7 @@ def pebble_game(n_nodes, i, j, multiplicity=None, k=3, l=3) -> PebbleGameResult:
         node_free = np.empty(n_nodes, np.int64)
         _kernels.lower_range_game(n_nodes, ci, cj, k, l, inc_ptr, inc_copy, indep, root, node_free)
         size = np.bincount(root, minlength=n_nodes)
-        raw = np.where((root[i] == root[j]) & (size[root[i]] >= 2), root[i], -1)
+        raw = np.where((root[i] == root[j]) & (size[root[i]] >= 2) & (mult > 0), root[i], -1)
         # a component's pebbles are reported on its lowest-numbered node
         lowest = np.full(n_nodes, n_nodes, np.int64)
         np.minimum.at(lowest, root, np.arange(n_nodes, dtype=np.int64))

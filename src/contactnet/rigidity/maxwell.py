@@ -1,0 +1,112 @@
+"""Maxwell's mean-field constraint count (SPEC.md section 2)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ValidationError
+from ..snapshot import Snapshot
+from .clusters import MODELS, _check_model, contact_multiplicity, contact_states
+
+__all__ = ["maxwell_count", "MaxwellCount"]
+
+
+@dataclass(frozen=True, eq=False)
+class MaxwellCount:
+    """Constraints against degrees of freedom (:func:`maxwell_count`).
+
+    Attributes
+    ----------
+    model : str
+    n_particles : int
+    n_dof : int
+        ``k N`` (3 N for frictional disks, 2 N for central forces).
+    n_constraints : int
+        Pebble-game edges: 2 per non-sliding, 1 per sliding or frictionless
+        contact (frictional model); 1 per touching contact (central).
+    excess : int
+        ``n_constraints - n_dof``: >= 0 at or above Maxwell's isostatic point.
+    mean_z : float
+        Touching contacts per particle, ``2 N_c / N``.
+    z_net : float
+        Frictional contacts per particle among particles with one or more.
+    isostatic_z : float
+        Contact number at which constraints equal ``k N`` with the present
+        mix of contact kinds: ``2 k / <multiplicity>`` (3 for all-non-sliding
+        frictional disks, 4 for central forces).
+    is_isostatic_or_above : bool
+        ``n_constraints >= n_dof``.
+    """
+
+    model: str
+    n_particles: int
+    n_dof: int
+    n_constraints: int
+    excess: int
+    mean_z: float
+    z_net: float
+    isostatic_z: float
+    is_isostatic_or_above: bool
+
+
+def maxwell_count(snapshot: Snapshot, mu=None, model: str = "frictional") -> MaxwellCount:
+    """Maxwell's count: constraints of the contact network against ``k N`` degrees of freedom.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        2D snapshot with contacts (states as in :func:`rigid_clusters`).
+    mu : float, optional
+        Friction coefficient to classify contacts from forces (see
+        :func:`rigid_clusters`).
+    model : {"frictional", "central"}
+
+    Returns
+    -------
+    MaxwellCount
+
+    Raises
+    ------
+    ValidationError
+        No contacts, unknown model, ``mu`` without forces.
+
+    Notes
+    -----
+    Mean-field: ignores where the constraints are, so it can call a network
+    rigid that holds floppy regions and a stressed core (use
+    :func:`rigid_clusters` for that).  For frictional disks with every
+    contact non-sliding the isostatic contact number is ``Z = 3`` (seed 002,
+    section I).  O(N_c).
+
+    References
+    ----------
+    J. C. Maxwell, Phil. Mag. 27, 294 (1864); seed 002 section I; SPEC.md section 2.
+
+    Examples
+    --------
+    >>> from contactnet.generators import jittered_lattice_network
+    >>> mc = maxwell_count(jittered_lattice_network(400, 1.0, z_target=4.0, seed=0))
+    >>> mc.isostatic_z, mc.is_isostatic_or_above
+    (3.0, True)
+    """
+    if not isinstance(snapshot, Snapshot):
+        raise ValidationError(f"maxwell_count needs a contactnet.Snapshot (got {type(snapshot).__name__})",
+                              name="snapshot")
+    model = _check_model(model)
+    contacts = snapshot.require_contacts()
+    k, _ = MODELS[model]
+    n = snapshot.n_particles
+    state = contact_states(snapshot, mu)
+    mult = contact_multiplicity(state, model)
+    touching = mult > 0
+    n_con = int(mult.sum())
+    n_touch = int(touching.sum())
+    frictional = (state == 1) | (state == 2)
+    degree = np.bincount(contacts.i[frictional], minlength=n) + np.bincount(contacts.j[frictional], minlength=n)
+    n_with = int((degree > 0).sum())
+    mean_mult = n_con / n_touch if n_touch else float(2 if model == "frictional" else 1)
+    return MaxwellCount(model=model, n_particles=n, n_dof=k * n, n_constraints=n_con, excess=n_con - k * n,
+                        mean_z=2.0 * n_touch / n if n else 0.0, z_net=float(degree.sum() / n_with) if n_with else 0.0,
+                        isostatic_z=float(2 * k / mean_mult), is_isostatic_or_above=n_con >= k * n)

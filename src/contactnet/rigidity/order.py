@@ -1,0 +1,106 @@
+"""Order parameters of rigidity over a time series of snapshots (seed 002 eqs 18-20)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ValidationError
+from .clusters import RigidityResult
+
+__all__ = ["order_parameters", "RigidityOrderParameters"]
+
+
+@dataclass(frozen=True, eq=False)
+class RigidityOrderParameters:
+    """Averages of :func:`order_parameters`.
+
+    Attributes
+    ----------
+    n_samples : int
+        Configurations averaged, t_n.
+    m_rig : numpy.ndarray, shape (t_n,)
+        Rigid particle fraction of each configuration (eq 18).
+    f_rig : float
+        ``<m_rig>``, eq 19.
+    var_m_rig : float
+        Variance of ``m_rig`` over the samples (population variance, ddof = 0).
+    p_m_rig : numpy.ndarray, shape (bins,)
+        Probability density of ``m_rig`` (integrates to 1 over [0, 1]).
+    bin_edges : numpy.ndarray, shape (bins + 1,)
+    z_net : float
+        ``<Z_net>``, eq 20: mean over configurations of frictional contacts
+        per particle among particles with at least one.
+    z_net_series : numpy.ndarray, shape (t_n,)
+    percolating_fraction : float
+        Fraction of configurations with a cluster wrapping the box along any axis.
+    """
+
+    n_samples: int
+    m_rig: np.ndarray
+    f_rig: float
+    var_m_rig: float
+    p_m_rig: np.ndarray
+    bin_edges: np.ndarray
+    z_net: float
+    z_net_series: np.ndarray
+    percolating_fraction: float
+
+
+def order_parameters(results, bins: int = 20) -> RigidityOrderParameters:
+    """Rigid fraction, its fluctuations and distribution, and Z_net over a time series.
+
+    Parameters
+    ----------
+    results : sequence of RigidityResult
+        One :func:`rigid_clusters` result per steady-state configuration.
+    bins : int
+        Number of equal bins of ``P(m_rig)`` on [0, 1].
+
+    Returns
+    -------
+    RigidityOrderParameters
+
+    Raises
+    ------
+    ValidationError
+        Empty input, an element that is not a RigidityResult, or ``bins < 1``.
+
+    Notes
+    -----
+    ``m_rig = (1/N) sum_i n_i`` (eq 18), ``f_rig = <m_rig>`` (eq 19) and
+    ``Z_net = <Z / N_{z>=1}>`` (eq 20), where ``Z`` counts both ends of every
+    frictional contact, so that ``Z_net = 3`` is Maxwell's isostatic point of
+    frictional disks.  The variance of ``m_rig`` peaks at the rigidity
+    transition (seed 002, Fig. 5b).  O(t_n).
+
+    References
+    ----------
+    Seed 002 (2D bidisperse suspensions), section III, eqs 18-20; SPEC.md section 2.
+
+    Examples
+    --------
+    >>> from contactnet.generators import jittered_lattice_network
+    >>> from contactnet.rigidity import rigid_clusters
+    >>> runs = [rigid_clusters(jittered_lattice_network(400, 1.0, seed=s)) for s in range(3)]
+    >>> op = order_parameters(runs)
+    >>> op.n_samples, op.f_rig > 0.9
+    (3, True)
+    """
+    results = list(results)
+    if not results:
+        raise ValidationError("order_parameters needs at least one RigidityResult", name="results")
+    for idx, r in enumerate(results):
+        if not isinstance(r, RigidityResult):
+            raise ValidationError(f"results[{idx}] is a {type(r).__name__}; expected a RigidityResult from "
+                                  "contactnet.rigidity.rigid_clusters", name="results", index=idx)
+    if int(bins) != bins or bins < 1:
+        raise ValidationError(f"'bins' must be a positive integer (got {bins!r})", name="bins")
+    m = np.array([r.m_rig for r in results], float)
+    z = np.array([r.z_net for r in results], float)
+    hist, edges = np.histogram(m, bins=int(bins), range=(0.0, 1.0), density=True)
+    perc = np.array([bool(r.wraps.any()) for r in results])
+    return RigidityOrderParameters(n_samples=len(results), m_rig=m, f_rig=float(m.mean()), var_m_rig=float(m.var()),
+                                   p_m_rig=hist, bin_edges=edges, z_net=float(z.mean()), z_net_series=z,
+                                   percolating_fraction=float(perc.mean()))
