@@ -47,14 +47,19 @@ def minimum_image_rule(dr, cell, periodic):
     return np.array(v)
 
 
-def contacts_bruteforce(positions, radii, cell, periodic, max_gap, tol):
-    """All pairs i < j with gap below ``max_gap + tol * min(a_i, a_j)``, by checking every pair."""
-    n = len(positions)
+def contacts_bruteforce(positions, radii, cell, periodic, max_gap, tol, reach=2):
+    """All pairs i < j with gap below ``max_gap + tol * min(a_i, a_j)``, by checking every pair
+    against every image ``r_q - r_p + H n``, ``|n_a| <= reach`` on periodic axes."""
+    positions = np.asarray(positions, dtype=float)
+    n, d = positions.shape
+    ranges = [range(-reach, reach + 1) if periodic[a] else [0] for a in range(d)]
+    shifts = np.array(list(itertools.product(*ranges)), dtype=float) @ np.asarray(cell, dtype=float).T
     out = []
     for p in range(n):
         for q in range(p + 1, n):
-            dr = minimum_image_bruteforce(np.asarray(positions[q]) - positions[p], cell, periodic, reach=2)
-            gap = math.sqrt(dr @ dr) - radii[p] - radii[q]
+            images = positions[q] - positions[p] + shifts
+            dist = math.sqrt(float(np.min(np.einsum("ij,ij->i", images, images))))
+            gap = dist - radii[p] - radii[q]
             if gap < max_gap + tol * min(radii[p], radii[q]):
                 out.append((p, q))
     return out
