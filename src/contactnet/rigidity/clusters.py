@@ -244,7 +244,9 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
     n_comp = game.n_components
     indep_per_comp = np.bincount(comp[comp >= 0], weights=game.independent_per_edge[comp >= 0], minlength=n_comp)
     keep = indep_per_comp >= 2
-    raw = np.where((comp >= 0) & keep[np.maximum(comp, 0)], comp, -1)
+    raw = np.full(len(comp), -1, np.int64)
+    inside = comp >= 0
+    raw[inside] = np.where(keep[comp[inside]], comp[inside], -1)
     labels, n_clusters = canonical_labels(raw, contacts.i, contacts.j, n)
 
     in_c = labels >= 0
