@@ -5,6 +5,7 @@ import math
 import networkx as nx
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from contactnet import Box, Contacts, Snapshot
 from contactnet.errors import ValidationError
@@ -204,3 +205,29 @@ def test_bad_inputs():
     empty = Snapshot(np.zeros((0, 2)), np.zeros(0), Box([5.0, 5.0]), Contacts([], []))
     with pytest.raises(ValidationError, match="no particles"):
         frictional_network(empty)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.booleans(), st.floats(-2.0, 2.0))
+def test_end_to_end_against_naive_references(seed, include_sliding, tilt):
+    # random bonds of a small sheared triangular lattice with random states
+    rng = np.random.default_rng(seed)
+    snap = lattice_snapshot(6, 6, 0, tilt)
+    c = snap.contacts
+    keep = rng.random(len(c)) < 0.7
+    state = rng.integers(0, 4, int(keep.sum()))
+    snap = snap.replace(contacts=c.select(keep).replace(state=state))
+    net = frictional_network(snap, include_sliding=include_sliding)
+    allowed = (2, 1) if include_sliding else (2,)
+    sel = np.isin(state, allowed)
+    i, j = snap.contacts.i[sel], snap.contacts.j[sel]
+    labels, sizes = naive.components_canonical(36, i, j)
+    assert net.cluster_of.tolist() == labels.tolist() and net.cluster_sizes.tolist() == sizes.tolist()
+    count, per_node = naive.triangles_bruteforce(36, i, j)
+    assert net.n_triangles == count and net.triangles_per_particle.tolist() == per_node.tolist()
+    dense = naive.adjacency_dense(36, i, j)
+    assert net.degrees.tolist() == dense.sum(axis=1).tolist()
+    assert net.z2_mean == pytest.approx((dense.sum(axis=1) ** 2).mean())
+    b = snap.branch_vectors()[sel]
+    want = naive.cluster_wrapping_bfs(36, i, j, b, labels[i], len(sizes), snap.box.matrix, snap.box.periodic)
+    assert net.wraps.tolist() == want.tolist()
