@@ -60,6 +60,18 @@ class Executor:
         self.scheduler = scheduler
         self.workers = workers if workers is not None or scheduler is not None else default_workers()
         self.max_pending = max_pending
+        self._pool = None
+
+    def __enter__(self):
+        """Keep one process pool alive for several runs (``with Executor(workers=4) as ex: ...``)."""
+        if self.kind == "processes" and self._pool is None:
+            self._pool = _new_pool(self.workers)
+        return self
+
+    def __exit__(self, *exc):
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
 
     @property
     def kind(self) -> str:
@@ -145,26 +157,39 @@ def _bounded(submit, wait_one, arguments, max_pending, on_result):
         yield done.pop(head)
 
 
-def _run_pool(function, arguments, executor, on_result):
+def _new_pool(workers):
     import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: numba and h5py are not fork-safe once threads exist in the parent
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"))
+
+
+def _run_pool(function, arguments, executor, on_result):
+    from concurrent.futures import FIRST_COMPLETED, wait
 
     max_pending = executor.max_pending or 2 * executor.workers
-    # spawn: numba and h5py are not fork-safe once threads exist in the parent
-    with ProcessPoolExecutor(max_workers=executor.workers, mp_context=mp.get_context("spawn")) as pool:
-        def submit(arg):
-            return pool.submit(function, arg)
+    own = executor._pool is None
+    pool = _new_pool(executor.workers) if own else executor._pool
 
-        def wait_one(pending, done):
-            todo = [f for f in pending if f not in done]
-            finished, _ = wait(todo, return_when=FIRST_COMPLETED)
-            return [(f, f.result()) for f in finished]
+    def submit(arg):
+        return pool.submit(function, arg)
 
-        try:
-            yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
-        except BaseException:
+    def wait_one(pending, done):
+        todo = [f for f in pending if f not in done]
+        finished, _ = wait(todo, return_when=FIRST_COMPLETED)
+        return [(f, f.result()) for f in finished]
+
+    try:
+        yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
+    except BaseException:
+        if own:
             pool.shutdown(wait=False, cancel_futures=True)
-            raise
+            own = False
+        raise
+    finally:
+        if own:
+            pool.shutdown(wait=True)
 
 
 def _run_dask(function, arguments, executor, on_result):
@@ -189,6 +214,7 @@ def _run_dask(function, arguments, executor, on_result):
                 f.release()
             return out
 
-        yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
+        with client.as_current():
+            yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
     finally:
         client.close()

@@ -74,7 +74,7 @@ def parse_frames(text: str | None) -> FrameSelection:
     except ValueError:
         raise ConfigError(f"cannot read frame selection {text!r}; expected START:STOP:STEP, e.g. '0:100:2'") from None
     start, stop, step = vals
-    return FrameSelection(start or 0, stop, step or 1)
+    return FrameSelection(0 if start is None else start, stop, 1 if step is None else step)
 
 
 @dataclass(frozen=True)
@@ -243,13 +243,19 @@ def iter_frames(spec: InputSpec, selection: FrameSelection | None = None):
         yield from _iter_store(spec, selection)
         return
     if spec.kind == "lammps":
-        from ..io import lammps
+        from ..io import read_lammps_dump
 
         if spec.contacts is not None:
+            from ..io import lammps
+
             columns = lammps.parse_column_map(spec.columns) if isinstance(spec.columns, str) else spec.columns
             it = lammps.read_lammps(spec.path, spec.contacts, columns=columns, mu=spec.mu)
         else:
-            it = lammps.read_lammps_dump(spec.path, strict=spec.strict)
+            # the reader steps over unselected frames without parsing them
+            for k, snap in zip(frames, read_lammps_dump(spec.path, strict=spec.strict,
+                                                         frames=selection.as_slice())):
+                yield k, snap, {}
+            return
     else:
         from ..io import read_lfdem
 

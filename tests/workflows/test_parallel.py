@@ -1,0 +1,102 @@
+"""Executors: order, laziness (the memory bound), process pool and Dask give the serial table exactly."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import write_store
+
+from contactnet.errors import ConfigError
+from contactnet.workflows import AnalysisOptions, Executor, analyze_inputs, expand_inputs, run_tasks
+from contactnet.workflows.batch import plan_tasks
+
+OPTIONS = AnalysisOptions(analyses=("network", "fabric", "stress"))
+
+
+class Ledger:
+    """An argument generator that records how far ahead of the consumer it has been drawn."""
+
+    def __init__(self, n):
+        self.n = n
+        self.drawn = 0
+        self.yielded = 0
+        self.max_ahead = 0
+
+    def arguments(self):
+        for k in range(self.n):
+            self.drawn += 1
+            self.max_ahead = max(self.max_ahead, self.drawn - self.yielded)
+            yield -k
+
+
+def _consume(ledger, executor):
+    out = []
+    for r in run_tasks(abs, ledger.arguments(), executor):
+        ledger.yielded += 1
+        out.append(r)
+    return out
+
+
+def test_serial_is_lazy_one_ahead():
+    ledger = Ledger(20)
+    assert _consume(ledger, Executor(workers=1)) == list(range(20))
+    assert ledger.max_ahead == 1
+
+
+def test_process_pool_keeps_order_and_bound():
+    ledger = Ledger(12)
+    assert _consume(ledger, Executor(workers=2, max_pending=3)) == list(range(12))
+    assert ledger.max_ahead <= 3
+
+
+def test_executor_arguments():
+    with pytest.raises(ConfigError, match="not both"):
+        Executor(workers=2, scheduler="tcp://127.0.0.1:1")
+    with pytest.raises(ConfigError):
+        Executor(workers=0)
+    assert Executor(workers=1).kind == "serial" and Executor(scheduler="tcp://x:1").kind == "dask"
+
+
+def test_plan_splits_one_file_over_workers(store_path):
+    specs = expand_inputs([str(store_path)])
+    tasks = list(plan_tasks(specs, OPTIONS, None, n_workers=3))
+    assert [(t.source, t.selection.start, t.selection.step) for t in tasks] == [(0, 0, 3), (0, 1, 3), (0, 2, 3)]
+    assert len(list(plan_tasks(specs * 4, OPTIONS, None, n_workers=3))) == 4
+
+
+def _same(a, b):
+    assert list(a.columns) == list(b.columns)
+    for key in a.columns:
+        np.testing.assert_array_equal(a.columns[key], b.columns[key], err_msg=key)
+    assert a.sources == b.sources
+
+
+@pytest.fixture(scope="module")
+def three_stores(tmp_path_factory):
+    d = tmp_path_factory.mktemp("stores")
+    return [str(write_store(d / f"run{k}.h5", n_frames=3, seed=10 * k)) for k in range(3)]
+
+
+def test_processes_equal_serial(three_stores):
+    specs = expand_inputs(three_stores)
+    serial = analyze_inputs(specs, OPTIONS)
+    assert serial.summary["n_frames"] == 9
+    assert serial.columns["source"].tolist() == [0, 0, 0, 1, 1, 1, 2, 2, 2]
+    # two files over two processes; the second file's frames interleaved over both workers by plan_tasks
+    with Executor(workers=2) as pool:                       # one pool for both runs
+        _same(analyze_inputs(specs[:2], OPTIONS), analyze_inputs(specs[:2], OPTIONS, executor=pool))
+        split = analyze_inputs(specs[2:], OPTIONS, executor=pool)
+    np.testing.assert_array_equal(split.columns["frame"], [0, 1, 2])
+    np.testing.assert_array_equal(split.columns["z_mean"], serial.columns["z_mean"][6:])
+
+
+def test_dask_cluster_on_loopback_equals_serial(three_stores):
+    distributed = pytest.importorskip("distributed")
+    specs = expand_inputs(three_stores)
+    serial = analyze_inputs(specs, OPTIONS)           # compiles the kernels into the on-disk cache first
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None, silence_logs=40) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        result = analyze_inputs(specs, OPTIONS, executor=Executor(scheduler=cluster.scheduler_address))
+        _same(serial, result)
+        assert result.summary == serial.summary

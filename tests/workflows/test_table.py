@@ -1,0 +1,80 @@
+"""Tables: plain 1-D HDF5 datasets under analysis/, CSV, and the store's own table API."""
+
+from __future__ import annotations
+
+import csv
+
+import h5py
+import numpy as np
+import pytest
+
+from contactnet.errors import FormatError
+from contactnet.workflows import (read_summary, read_table, rows_to_columns, write_csv, write_parquet,
+                                  write_summary, write_table)
+
+
+def _columns():
+    return rows_to_columns([{"source": 0, "frame": 0, "m_rig": 0.5, "z_mean": 2.0},
+                            {"source": 0, "frame": 1, "m_rig": 0.25},
+                            {"source": 1, "frame": 0, "m_rig": 1.0, "z_mean": 3.5}])
+
+
+def test_rows_to_columns_fills_missing_with_nan():
+    cols = _columns()
+    assert list(cols)[:2] == ["source", "frame"]
+    assert cols["frame"].dtype == np.int64
+    assert np.isnan(cols["z_mean"][1]) and cols["z_mean"][2] == 3.5
+
+
+def test_plain_h5py_reader_finds_one_dataset_per_column(tmp_path):
+    path = write_table(tmp_path / "out.h5", _columns(), sources=["a.dump", "b.dump"])
+    with h5py.File(path, "r") as f:
+        g = f["analysis"]
+        assert set(g) == {"source", "frame", "m_rig", "z_mean"}
+        for name in g:
+            assert g[name].ndim == 1 and g[name].shape == (3,)
+        np.testing.assert_array_equal(f["analysis/m_rig"][...], [0.5, 0.25, 1.0])
+    cols, sources = read_table(path)
+    assert list(cols) == ["source", "frame", "m_rig", "z_mean"] and sources == ["a.dump", "b.dump"]
+    # rewriting replaces the table
+    write_table(path, {"frame": np.arange(2)})
+    assert list(read_table(path)[0]) == ["frame"]
+
+
+def test_table_beside_the_frames_of_a_store(store_path):
+    from contactnet.io import SnapshotStore
+
+    cols = _columns()
+    write_table(store_path, cols, sources=[str(store_path)])
+    with SnapshotStore(store_path, "r") as store:
+        assert len(store) == 4                                   # frames untouched
+        np.testing.assert_array_equal(store.table("analysis")["m_rig"], cols["m_rig"])
+    with h5py.File(store_path, "r") as f:
+        np.testing.assert_array_equal(f["analysis/m_rig"][...], cols["m_rig"])
+
+
+def test_summary_attrs_round_trip(tmp_path):
+    path = write_table(tmp_path / "out.h5", _columns())
+    write_summary(path, {"f_rig": 0.5, "n_frames": 3})
+    assert read_summary(path) == {"f_rig": 0.5, "n_frames": 3}
+
+
+def test_unequal_columns_and_missing_table(tmp_path):
+    with pytest.raises(FormatError, match="1-D of the same length"):
+        write_table(tmp_path / "bad.h5", {"a": np.zeros(2), "b": np.zeros(3)})
+    h5py.File(tmp_path / "empty.h5", "w").close()
+    with pytest.raises(FormatError, match="no analysis table"):
+        read_table(tmp_path / "empty.h5")
+
+
+def test_csv(tmp_path):
+    path = write_csv(tmp_path / "t.csv", _columns(), sources=["a.dump", "b.dump"])
+    rows = list(csv.DictReader(open(path)))
+    assert len(rows) == 3 and rows[2]["source_path"] == "b.dump"
+    assert float(rows[1]["m_rig"]) == 0.25 and rows[1]["z_mean"] == "nan" and rows[0]["frame"] == "0"
+
+
+def test_parquet(tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    path = write_parquet(tmp_path / "t.parquet", _columns())
+    assert pq.read_table(path).column("m_rig").to_pylist() == [0.5, 0.25, 1.0]
