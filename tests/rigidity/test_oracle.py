@@ -1,0 +1,118 @@
+"""Linear-algebra oracle (SPEC.md section 2) and the naive game on random jittered-lattice networks."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from contactnet import Box, Contacts, Snapshot
+from contactnet.generators import triangular_lattice
+from contactnet.rigidity import rigid_clusters
+
+import naive
+
+
+def open_network(nx, ny, states, seed):
+    """Jittered triangular lattice in an open box: lattice bonds that do not cross the periodic seam."""
+    pos, box, i, j = triangular_lattice(nx, ny, 0.5, jitter=0.1, seed=seed)
+    d = np.linalg.norm(pos[j] - pos[i], axis=1)
+    keep = d < 1.5
+    i, j = i[keep], j[keep]
+    rng = np.random.default_rng(seed)
+    chosen = rng.random(len(i)) < 0.75
+    i, j = i[chosen], j[chosen]
+    state = rng.choice(np.asarray(states), size=len(i))
+    return Snapshot(pos, np.full(len(pos), 0.5), Box(box.lengths * 2, periodic=False), Contacts(i, j, state=state))
+
+
+networks = st.builds(
+    lambda nx, seed, p: (nx, seed, p),
+    st.integers(3, 5), st.integers(0, 2**31 - 1), st.floats(0.2, 1.0))
+
+
+def states_for(p, seed):
+    rng = np.random.default_rng(seed + 1)
+    return [2] * int(round(10 * p)) + [1] * int(round(10 * (1 - p))) + ([0, 3] if rng.random() < 0.5 else [])
+
+
+@settings(max_examples=25, deadline=None)
+@given(networks)
+def test_frictional_rank_and_rigid_motion_of_clusters(net):
+    nx, seed, p = net
+    s = open_network(nx, 4, states_for(p, seed), seed)
+    r = rigid_clusters(s)
+    c = s.contacts
+    mat = naive.body_bar_matrix(s.positions, c.i, c.j, r.multiplicity, seed=seed)
+    rank, null = naive.numerical_rank_and_null(mat, 3 * s.n_particles)
+    assert rank == r.n_independent
+    assert null.shape[1] == r.n_floppy
+    for cl in range(r.n_clusters):
+        members = np.flatnonzero([cl in r.particle_clusters.of(q) for q in range(s.n_particles)])
+        assert len(members) == r.cluster_size[cl] >= 3
+        assert naive.moves_rigidly_body(null, s.positions, members)
+    # clusters are maximal: a bonded particle outside a cluster moves relative to it in some null vector
+    bonded = r.multiplicity > 0
+    for cl in range(r.n_clusters):
+        members = set(np.flatnonzero([cl in r.particle_clusters.of(q) for q in range(s.n_particles)]).tolist())
+        touching = set()
+        for a, b in zip(np.r_[c.i[bonded], c.j[bonded]], np.r_[c.j[bonded], c.i[bonded]]):
+            if int(a) in members and int(b) not in members:
+                touching.add(int(b))
+        for q in touching:
+            assert not naive.moves_rigidly_body(null, s.positions, sorted(members | {q}))
+
+
+@settings(max_examples=15, deadline=None)
+@given(networks)
+def test_frictional_partition_matches_naive_game(net):
+    nx, seed, p = net
+    s = open_network(nx, 4, states_for(p, seed), seed)
+    r = rigid_clusters(s)
+    c = s.contacts
+    copies = [(int(a), int(b)) for a, b, m in zip(c.i, c.j, r.multiplicity) for _ in range(m)]
+    independent, _ = naive.pebble_game_naive(s.n_particles, copies, 3, 3)
+    assert sum(independent) == r.n_independent
+    comps = naive.rigid_components_bruteforce(s.n_particles, copies, 3, 3)
+    expected = {}
+    for e, comp in zip(np.repeat(np.arange(len(c)), r.multiplicity), comps):
+        if comp is not None:
+            expected.setdefault(comp, set()).add(int(e))
+    assert naive.partition_of(r.contact_cluster) == {frozenset(v) for v in expected.values()}
+
+
+@settings(max_examples=20, deadline=None)
+@given(networks)
+def test_central_rank_partition_and_rigid_motion(net):
+    nx, seed, _ = net
+    s = open_network(nx, 4, [1, 2], seed)
+    r = rigid_clusters(s, model="central")
+    c = s.contacts
+    # generic positions for the bar-joint oracle (the graph is what matters)
+    generic = s.positions + np.random.default_rng(seed).normal(scale=0.05, size=s.positions.shape)
+    rank, null = naive.numerical_rank_and_null(naive.bar_joint_matrix(generic, c.i, c.j), 2 * s.n_particles)
+    assert rank == r.n_independent
+    for cl in range(r.n_clusters):
+        members = [q for q in range(s.n_particles) if cl in r.particle_clusters.of(q)]
+        assert naive.moves_rigidly_joints(null, generic, members)
+    copies = [(int(a), int(b)) for a, b in zip(c.i, c.j)]
+    comps = naive.rigid_components_bruteforce(s.n_particles, copies, 2, 3)
+    expected = {}
+    for e, comp in enumerate(comps):
+        if comp is not None and len(comp) >= 3:
+            expected.setdefault(comp, set()).add(e)
+    assert naive.partition_of(r.contact_cluster) == {frozenset(v) for v in expected.values()}
+
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_oracle_on_networks_with_clusters(seed):
+    """A fixed example that is sure to hold rigid clusters, so the oracle is never vacuous."""
+    s = open_network(6, 6, [2, 2, 2, 1], seed)
+    r = rigid_clusters(s)
+    assert r.n_clusters >= 1 and r.n_redundant >= 1
+    c = s.contacts
+    rank, null = naive.numerical_rank_and_null(naive.body_bar_matrix(s.positions, c.i, c.j, r.multiplicity, seed),
+                                               3 * s.n_particles)
+    assert rank == r.n_independent
+    for cl in range(r.n_clusters):
+        members = [q for q in range(s.n_particles) if cl in r.particle_clusters.of(q)]
+        assert naive.moves_rigidly_body(null, s.positions, members)
