@@ -97,7 +97,23 @@ class GranularFlowCurve:
 
     # ------------------------------------------------------------- the curve
     def rate(self, sigma):
-        """Shear rate at stress ``sigma`` (array_like, >= 0)."""
+        """Shear rate ``a sigma^{1/2} - b sigma + c sigma^2`` (seed 000).
+
+        Parameters
+        ----------
+        sigma : array_like
+            Stress(es), >= 0.
+
+        Returns
+        -------
+        numpy.ndarray or float
+            Same shape as ``sigma``; negative values mean the state jams.
+
+        Raises
+        ------
+        ValidationError
+            Negative or non-finite stress.
+        """
         s = as_float(sigma, "sigma", nonnegative=True)
         return scalar_or_array(self.a * np.sqrt(s) - self.b * s + self.c * s * s)
 
@@ -112,7 +128,20 @@ class GranularFlowCurve:
         return scalar_or_array(-self.a / (4 * s**1.5) + 2 * self.c)
 
     def viscosity(self, sigma):
-        """``eta = sigma / rate``; ``inf`` where the model does not flow (``rate <= 0``)."""
+        """Viscosity ``eta = sigma / rate``.
+
+        Parameters
+        ----------
+        sigma : array_like
+            Stress(es), > 0.
+
+        Returns
+        -------
+        numpy.ndarray or float
+            ``inf`` where the model does not flow (``rate <= 0``).  In the
+            Bagnold regime ``eta ~ sigma^{1/2} / a``, divergent as ``a -> 0``
+            (``phi -> phi_eta``).
+        """
         s = as_float(sigma, "sigma", positive=True)
         r = self.a * np.sqrt(s) - self.b * s + self.c * s * s
         with np.errstate(divide="ignore"):
