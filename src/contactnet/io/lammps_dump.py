@@ -29,10 +29,10 @@ _BARE_ATOM_COLUMNS = {5: ("id", "type", "xs", "ys", "zs"), 8: ("id", "type", "xs
 def _status_message(status, col, columns, text, n_rows, row, header, kind_name="atom"):
     name = columns[col] if col < len(columns) else None
     shown = text.decode("ascii", "replace").rstrip()[:120]
+    if shown.lstrip().startswith("ITEM:"):
+        return (f"the frame at line {header.line} says {n_rows} {kind_name} rows (NUMBER OF ...) but only {row} "
+                f"follow before the next 'ITEM:' line")
     if status == K.BAD_TOKEN:
-        if shown.lstrip().startswith("ITEM:"):
-            return (f"the frame at line {header.line} says {n_rows} {kind_name} rows (NUMBER OF ...) but only {row} "
-                    f"follow before the next 'ITEM:' line")
         return f"column {col + 1} ('{name}') is not a number in row {shown!r}; expected a decimal number"
     if status == K.NOT_INTEGER:
         return f"column {col + 1} ('{name}') must be an integer; row {shown!r}"
