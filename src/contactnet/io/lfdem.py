@@ -1,0 +1,734 @@
+"""Readers for the text output of LF-DEM (Mari, Seto, Morris & Denn).
+
+LF-DEM writes, per run, a particle file ``par_*.dat``, an interaction file
+``int_*.dat`` (one block per output strain) and a time series ``data_*.dat``
+(older versions: ``rheo_*.dat``).  Every file starts with ``#`` header lines:
+the run header (``# LF_DEM version ...``, ``# np``, ``# VF``, ``# Lx``,
+``# Ly``, ``# Lz``, optionally ``# flow_type``), then the column descriptions
+``#1: radius`` or ``#3-5: position (x, y, z)`` (or, in the oldest versions,
+one line per component, ``#3: position x``), sometimes ``# data in <u> units.``
+Each snapshot block of a particle or interaction file then opens with its own
+``#`` lines:
+
+* newer versions, ``key : value`` lines: ``# cumulated strain``, ``# shear
+  disp`` (the Lees–Edwards offset), ``# shear rate``, and in stress-controlled
+  runs also ``# target stress``, ``# time``, ``# theta``;
+* older versions, one line of numbers: ``# strain shear_disp rate
+  target_stress time`` (particle files, and interaction files of the
+  intermediate versions) or ``# strain n_interactions time`` (interaction
+  files of the oldest versions).
+
+This module parses all of these from the header text, never from fixed
+column positions, and raises :class:`~contactnet.errors.FormatError` (file
+and line) for anything it does not recognise.
+
+Conventions and what was checked in LF-DEM's source
+---------------------------------------------------
+* Geometry.  LF-DEM shears along x with the velocity gradient along z
+  (``U = rate * z * e_x``); 2D runs are monolayers in the x-z plane
+  (``Ly = 0``).  contactnet's flow axis is x and its gradient axis y, so
+  LF-DEM ``(x, z)`` becomes contactnet ``(x, y)``; in 3D, LF-DEM
+  ``(x, y, z)`` becomes ``(x, z, -y)`` (a proper rotation, so angular
+  velocities transform like vectors; in 2D the contactnet angular velocity,
+  about the out-of-plane axis, is ``-omega_y`` of LF-DEM, and the particle
+  ``angle`` likewise changes sign).  Positions are written with the origin
+  in the centre of the box, so the box origin is ``-L/2``; the block's
+  ``shear disp`` is the x offset of the image above the box, i.e. the
+  contactnet tilt ``xy``.
+* Contacts.  In LF-DEM's ``Contact`` class "f_something is the force acting
+  on particle 0" (the pair's first label), the normal vector points from
+  particle 1 to particle 2 (``nvec``, from label i to label j), the column
+  "norm of the normal part of the contact force" is ``-n . F_on_i``
+  (positive when repulsive; it includes the dashpot and may be negative) and
+  the tangential part is ``F_on_i - (n . F_on_i) n``.  That is exactly
+  contactnet's convention (force BY j ON i, ``f_n`` positive repulsive, normal
+  force on i ``= -f_n n``), so the values are taken over unchanged.  The
+  lubrication "normal part (positive for compression)" is ``-n . F_lub_on_i``
+  and the repulsive "norm" pushes i away from j, so
+  ``lubrication_force = -f_lub n + f_lub_t`` and ``repulsive_force = -f_R n``.
+* Branch vectors come from the file: ``r_ij = (h + 2) (a_i + a_j)/2 * n``
+  with the dimensionless gap ``h = s - 2, s = 2r/(a_i + a_j)``.
+* Contact states: LF-DEM 0 (no contact) -> 0 (lubricated), 1 (frictionless,
+  below the critical load) -> 3, 2 (non-sliding) -> 2, 3 (sliding) -> 1.  The
+  state description of the oldest versions reads "1 = frictionless contact,
+  1 = non-sliding frictional, 2 = sliding frictional", a typo: the code of
+  those versions already used 0..3 with the meaning above.
+* Columns described as a "mobilization" are not read: they are unreliable in
+  some LF-DEM versions (recompute mobilisation from the forces).
+"""
+
+from __future__ import annotations
+
+import gzip
+import io
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Iterator
+
+import numpy as np
+
+from ..box import Box
+from ..errors import FormatError, ValidationError
+from ..snapshot import Contacts, Snapshot
+
+__all__ = ["read_lfdem", "read_lfdem_data", "LFDEM_STATE_MAP"]
+
+#: LF-DEM contact state -> contactnet contact state.
+LFDEM_STATE_MAP = {0: 0, 1: 3, 2: 2, 3: 1}
+_STATE_WORDS = {"no contact": 0, "frictionless contact": 1, "non-sliding frictional": 2,
+                "sliding frictional": 3}
+
+_COLDEF = re.compile(r"^#\s*(\d+)(?:\s*-\s*(\d+))?\s*:\s*(.*?)\s*$")
+_KEYVAL = re.compile(r"^#\s*([A-Za-z][^:]*?)\s*:\s*(\S+)\s*$")
+_RUNHEAD = re.compile(r"^#\s*(np|VF|Lx|Ly|Lz|flow_type)\s+(\S+)\s*$")
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|[-+]?(?:nan|inf)"
+_NUMLINE = re.compile(rf"^#\s*((?:{_NUMBER})(?:\s+(?:{_NUMBER}))*)\s*$", re.IGNORECASE)
+_VEC3 = re.compile(r"^(.*?)\s*\(x,\s*y,\s*z\)\s*$")
+_TENSOR6 = re.compile(r"^(.*?)\s*\(xx,\s*xy,\s*xz,\s*yz,\s*yy,\s*zz\)\s*$")
+_COMPONENT = re.compile(r"^(.*?)[\s,]+([xyz])\s*$")
+
+_BLOCK_KEYS = {"cumulated strain": "strain", "cumulated shear strain": "strain", "shear disp": "shear_disp",
+               "shear disp x": "shear_disp", "shear disp y": "shear_disp_y", "shear rate": "shear_rate",
+               "target stress": "target_stress", "time": "time", "theta": "theta",
+               "cumulated strain - strain_retrim": "ext_flow", "retrim ext flow": "ext_flow"}
+
+
+def _open_text(path):
+    path = os.fspath(path)
+    with open(path, "rb") as fh:
+        magic = fh.read(2)
+    if magic == b"\x1f\x8b":
+        return io.TextIOWrapper(gzip.open(path, "rb"), encoding="utf-8", errors="replace")
+    return open(path, "r", encoding="utf-8", errors="replace")
+
+
+@dataclass
+class _Columns:
+    """Column layout parsed from a header: name -> component -> 0-based column."""
+
+    ncols: int = 0
+    fields: dict = field(default_factory=dict)   # base name -> {component: column}
+    order: list = field(default_factory=list)    # (key, label) in file order
+    allow_duplicates: bool = False
+
+    def add(self, first: int, last: int, desc: str, path, line):
+        width = last - first + 1
+        if first != self.ncols + 1:
+            raise FormatError(f"column description '#{first}' follows column {self.ncols}; expected #{self.ncols + 1}",
+                              path, line)
+        if width < 1:
+            raise FormatError(f"column range {first}-{last} is empty", path, line)
+        text = desc.strip()
+        comps = None
+        m3, m6, mc = _VEC3.match(text), _TENSOR6.match(text), _COMPONENT.match(text)
+        if width == 3:    # LF-DEM writes every vec3d as three columns x, y, z
+            base, comps = (m3.group(1) if m3 else text), ["x", "y", "z"]
+        elif width == 6:  # and every symmetric tensor as xx, xy, xz, yz, yy, zz
+            base, comps = (m6.group(1) if m6 else text), ["xx", "xy", "xz", "yz", "yy", "zz"]
+        elif width == 1 and mc and mc.group(1).lower().rstrip(",") not in ("shear", ""):
+            base, comps = mc.group(1).rstrip(","), [mc.group(2)]
+        else:
+            base = text
+            comps = [None] if width == 1 else list(range(width))
+        key = base.strip().lower()
+        label = base.strip()
+        if self.allow_duplicates and key in self.fields and any(c in self.fields[key] for c in comps):
+            n = 2
+            while f"{key} ({n})" in self.fields:
+                n += 1
+            key, label = f"{key} ({n})", f"{label} ({n})"
+        entry = self.fields.setdefault(key, {})
+        for k, comp in enumerate(comps):
+            if comp in entry:
+                raise FormatError(f"column '{desc}' repeats component {comp!r} of '{base}'", path, line)
+            entry[comp] = first - 1 + k
+        if not self.order or self.order[-1][0] != key:
+            self.order.append((key, label))
+        self.ncols = last
+
+    def scalar(self, *names):
+        for name in names:
+            entry = self.fields.get(name)
+            if entry is not None and None in entry:
+                return entry[None]
+        return None
+
+    def vector(self, name):
+        """Columns of the x, y, z components of ``name`` (None where absent), or None."""
+        entry = self.fields.get(name)
+        if entry is None or not any(c in entry for c in "xyz"):
+            return None
+        return [entry.get(c) for c in "xyz"]
+
+
+class _Parser:
+    """Streams one LF-DEM text file: run header, column layout, then blocks."""
+
+    def __init__(self, path, kind: str):
+        self.path = os.fspath(path)
+        self.kind = kind
+        self.fh = _open_text(self.path)
+        self.lineno = 0
+        self.run = {}
+        self.units = None
+        self.columns = _Columns(allow_duplicates=kind == "data")
+        self._pending = None   # a header line already read that opens the next block
+        self._read_header()
+
+    def close(self):
+        self.fh.close()
+
+    def _readline(self):
+        line = self.fh.readline()
+        if line:
+            self.lineno += 1
+        return line
+
+    def _read_header(self):
+        in_columns = False
+        while True:
+            pos_line = self.lineno
+            line = self._readline()
+            if not line:
+                break
+            s = line.strip()
+            if not s:
+                if in_columns:
+                    break
+                continue
+            if not s.startswith("#"):
+                raise FormatError(f"data row before the column descriptions of the {self.kind} file "
+                                  f"(expected '#N: description' lines)", self.path, self.lineno)
+            m = _COLDEF.match(s)
+            if m:
+                first = int(m.group(1))
+                last = int(m.group(2)) if m.group(2) else first
+                self.columns.add(first, last, m.group(3), self.path, self.lineno)
+                in_columns = True
+                continue
+            if in_columns:
+                # the header ends without a blank line: this line opens the first block
+                self._pending = (s, self.lineno)
+                break
+            if s.startswith("# LF_DEM version") or s.lower().startswith("# lf_dem version"):
+                self.run["version"] = s.split("version", 1)[1].strip().rstrip(",")
+                continue
+            m = _RUNHEAD.match(s)
+            if m:
+                key, value = m.group(1), m.group(2)
+                self.run[key] = value if key == "flow_type" else _to_float(value, self.path, self.lineno)
+                continue
+            m = re.match(r"^#\s*data in (.*?) units\.?\s*$", s)
+            if m:
+                self.units = m.group(1)
+                continue
+            raise FormatError(f"unrecognised header line {s!r} in the {self.kind} file (expected '# LF_DEM "
+                              f"version', '# np', '# VF', '# Lx', '# Ly', '# Lz', '# flow_type', '# data in ... "
+                              f"units.' or '#N: description')", self.path, self.lineno)
+            _ = pos_line
+        if self.columns.ncols == 0:
+            raise FormatError(f"no column descriptions ('#1: ...') in the {self.kind} file header", self.path,
+                              self.lineno or 1)
+        if str(self.run.get("flow_type", "simple_shear")).lower().startswith("ext"):
+            raise FormatError("extensional-flow (Kraynik-Reinelt) runs are not supported; only simple shear",
+                              self.path)
+
+    def blocks(self):
+        """Yield ``(header dict, header line, rows array)`` per block."""
+        ncols = self.columns.ncols
+        while True:
+            head_lines = []
+            if self._pending is not None:
+                head_lines.append(self._pending)
+                self._pending = None
+            rows = []
+            first_row_line = None
+            while True:
+                line = self._readline()
+                if not line:
+                    break
+                s = line.strip()
+                if not s:
+                    continue
+                if s.startswith("#"):
+                    if rows:
+                        self._pending = (s, self.lineno)
+                        break
+                    head_lines.append((s, self.lineno))
+                    continue
+                if first_row_line is None:
+                    first_row_line = self.lineno
+                rows.append(s)
+            if not head_lines and not rows:
+                return
+            if not head_lines:
+                raise FormatError(f"data rows without a block header in the {self.kind} file", self.path,
+                                  first_row_line)
+            header = self._parse_block_header(head_lines)
+            data = self._parse_rows(rows, ncols, first_row_line)
+            yield header, head_lines[0][1], data
+
+    def _parse_block_header(self, lines):
+        header = {}
+        for s, lineno in lines:
+            m = _KEYVAL.match(s)
+            if m:
+                key = m.group(1).strip().lower()
+                name = _BLOCK_KEYS.get(key)
+                if name is None:
+                    raise FormatError(f"unrecognised snapshot header {s!r} (known: "
+                                      f"{', '.join(sorted(_BLOCK_KEYS))})", self.path, lineno)
+                if name == "ext_flow":
+                    raise FormatError("extensional-flow snapshots are not supported; only simple shear", self.path,
+                                      lineno)
+                header[name] = _to_float(m.group(2), self.path, lineno)
+                continue
+            m = _NUMLINE.match(s)
+            if m:
+                values = [_to_float(v, self.path, lineno) for v in m.group(1).split()]
+                if self.kind == "interaction" and len(values) == 3:
+                    header.update(strain=values[0], n_rows=int(values[1]), time=values[2])
+                elif len(values) == 5:
+                    header.update(strain=values[0], shear_disp=values[1], shear_rate=values[2],
+                                  target_stress=values[3], time=values[4])
+                else:
+                    raise FormatError(f"snapshot header of {len(values)} numbers; expected 5 (strain, shear disp, "
+                                      f"rate, target stress, time)" + (" or 3 (strain, interactions, time)"
+                                                                       if self.kind == "interaction" else ""),
+                                      self.path, lineno)
+                continue
+            raise FormatError(f"unrecognised snapshot header line {s!r} (expected '# key : value' lines or a "
+                              f"line of numbers)", self.path, lineno)
+        if "strain" not in header:
+            raise FormatError("snapshot header without the cumulated strain", self.path, lines[0][1])
+        return header
+
+    def _parse_rows(self, rows, ncols, first_line):
+        if not rows:
+            return np.zeros((0, ncols))
+        tokens = " ".join(rows).split()
+        if len(tokens) != len(rows) * ncols:
+            for k, r in enumerate(rows):
+                n = len(r.split())
+                if n != ncols:
+                    raise FormatError(f"row has {n} columns; the header describes {ncols}", self.path,
+                                      first_line + k)
+        try:
+            arr = np.array(tokens, dtype=np.float64)
+        except ValueError:
+            fixed = ["nan" if t == "n" else t for t in tokens]
+            try:
+                arr = np.array(fixed, dtype=np.float64)
+            except ValueError:
+                for k, r in enumerate(rows):
+                    for t in r.split():
+                        if t != "n":
+                            try:
+                                float(t)
+                            except ValueError:
+                                raise FormatError(f"non-numeric value {t!r}", self.path, first_line + k) from None
+                raise
+        return arr.reshape(len(rows), ncols)
+
+
+def _to_float(text, path, line):
+    try:
+        return float(text)
+    except ValueError:
+        raise FormatError(f"expected a number, got {text!r}", path, line) from None
+
+
+# ----------------------------------------------------------------------
+# coordinate mapping LF-DEM -> contactnet
+def _map_vectors(data, cols, dim, name, path, pseudo=False):
+    """(N, d) contactnet vectors from LF-DEM x, y, z columns (missing components are 0)."""
+    n = data.shape[0]
+
+    def comp(c):
+        col = cols["xyz".index(c)]
+        return data[:, col] if col is not None else np.zeros(n)
+
+    if dim == 2:
+        if pseudo:
+            return -comp("y")
+        if cols[0] is None or cols[2] is None:
+            raise FormatError(f"'{name}' needs x and z components in a 2D run", path)
+        return np.stack([comp("x"), comp("z")], axis=1)
+    return np.stack([comp("x"), comp("z"), -comp("y")], axis=1)
+
+
+def _state_map_from_description(columns: _Columns):
+    """LF-DEM state -> contactnet state from the description text, when it is unambiguous."""
+    for key in columns.fields:
+        if key.startswith("contact state"):
+            pairs = re.findall(r"(\d+)\s*=\s*([a-z -]+?)(?:,|\))", key)
+            codes = {}
+            for code, words in pairs:
+                words = words.strip()
+                if words in _STATE_WORDS:
+                    codes.setdefault(int(code), []).append(_STATE_WORDS[words])
+            if codes and all(len(v) == 1 for v in codes.values()) and \
+                    sorted(v[0] for v in codes.values()) == sorted(codes):
+                return {code: LFDEM_STATE_MAP[v[0]] for code, v in codes.items()}, key
+            return dict(LFDEM_STATE_MAP), key
+    return None, None
+
+
+_PARTICLE_KNOWN = {"particle index", "number of the particle", "radius", "position", "velocity",
+                   "angular velocity", "angle", "angle (for 2d simulation only)"}
+
+
+def _particle_frame(parser: _Parser, header: dict, data: np.ndarray, dim: int):
+    cols = parser.columns
+    path = parser.path
+    ci = cols.scalar("particle index", "number of the particle")
+    cr = cols.scalar("radius")
+    cp = cols.vector("position")
+    if cr is None or cp is None:
+        raise FormatError("the particle file header has no 'radius' or no 'position' columns", path)
+    radii = data[:, cr].copy()
+    positions = _map_vectors(data, cp, dim, "position", path)
+    ids = data[:, ci].astype(np.int64) if ci is not None else np.arange(len(radii))
+    kw = {}
+    cv = cols.vector("velocity")
+    if cv is not None:
+        kw["velocities"] = _map_vectors(data, cv, dim, "velocity", path)
+    cw = cols.vector("angular velocity")
+    if cw is not None:
+        kw["angular_velocities"] = _map_vectors(data, cw, dim, "angular velocity", path, pseudo=True) \
+            if dim == 2 else _map_vectors(data, cw, dim, "angular velocity", path)
+    props = {}
+    ca = cols.scalar("angle", "angle (for 2d simulation only)")
+    if ca is not None and dim == 2:
+        props["angle"] = -data[:, ca]
+    for key, label in cols.order:
+        if key in _PARTICLE_KNOWN or "mobiliz" in key or "mobilis" in key:
+            continue
+        entry = cols.fields[key]
+        idx = [entry[c] for c in entry]
+        props[label] = data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+    uniq = np.unique(radii)
+    if 1 <= len(uniq) <= 4:
+        kw["species"] = np.searchsorted(uniq, radii)
+    return positions, radii, ids, kw, props
+
+
+def _box(parser: _Parser, header: dict, dim: int):
+    run = parser.run
+    try:
+        lx, ly, lz = run["Lx"], run.get("Ly", 0.0), run["Lz"]
+    except KeyError as exc:
+        raise FormatError(f"the run header has no '# {exc.args[0]}' line", parser.path) from None
+    if header.get("shear_disp_y", 0.0) != 0.0:
+        raise FormatError("a shear displacement along y (cross shear) cannot be represented in contactnet's "
+                          "box; only shear along x is supported", parser.path)
+    disp = header.get("shear_disp", 0.0)
+    if dim == 2:
+        return Box([lx, lz], True, disp, origin=[-lx / 2, -lz / 2])
+    return Box([lx, lz, ly], True, disp, origin=[-lx / 2, -lz / 2, -ly / 2])
+
+
+def _contacts(parser: _Parser, data: np.ndarray, radii: np.ndarray, index_of, dim: int):
+    cols = parser.columns
+    path = parser.path
+    c1 = cols.scalar("particle 1 label")
+    c2 = cols.scalar("particle 2 label")
+    if c1 is None or c2 is None:
+        raise FormatError("the interaction file header has no 'particle 1 label' / 'particle 2 label' columns",
+                          path)
+    labels_i = data[:, c1].astype(np.int64)
+    labels_j = data[:, c2].astype(np.int64)
+    i = index_of(labels_i)
+    j = index_of(labels_j)
+    kw = {}
+    props = {}
+    state_map, state_key = _state_map_from_description(cols)
+    if state_key is not None:
+        raw = data[:, cols.fields[state_key][None]]
+        codes = raw.astype(np.int64)
+        bad = (codes != raw) | ~np.isin(codes, list(state_map))
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise FormatError(f"contact state {raw[k]} of pair {k} is not one of {sorted(state_map)}", path)
+        lut = np.zeros(max(state_map) + 1, dtype=np.int64)
+        for code, value in state_map.items():
+            lut[code] = value
+        kw["state"] = lut[codes]
+    cn = None
+    for key in cols.fields:
+        if key.startswith("normal vector"):
+            cn = cols.vector(key)
+            nkey = key
+            break
+    normal = _map_vectors(data, cn, dim, "normal vector", path) if cn is not None else None
+    cg = None
+    for key in cols.fields:
+        if key.startswith("dimensionless gap") or key == "gap":
+            cg = cols.fields[key].get(None)
+            gkey = key
+    if normal is not None and cg is not None:
+        gap = data[:, cg]
+        props["gap"] = gap.copy()
+        kw["branch"] = ((gap + 2.0) * (radii[i] + radii[j]) / 2.0)[:, None] * normal
+    used = {"particle 1 label", "particle 2 label"}
+    if state_key:
+        used.add(state_key)
+    if cn is not None:
+        used.add(nkey)
+    if cg is not None:
+        used.add(gkey)
+
+    def find(*prefixes):
+        for key in cols.fields:
+            if any(key.startswith(p) for p in prefixes):
+                return key
+        return None
+
+    kn = find("norm of the normal part of the contact force", "normal part of the contact force")
+    kt = find("tangential part of the contact force")
+    if kn is not None:
+        kw["normal_force"] = data[:, cols.fields[kn][None]].copy()
+        used.add(kn)
+    if kt is not None and cols.vector(kt) is not None:
+        kw["tangential_force"] = _map_vectors(data, cols.vector(kt), dim, kt, path)
+        used.add(kt)
+    ln = find("normal part of the lubrication force", "norm of the normal part of the lubrication force")
+    lt = find("tangential part of the lubrication force")
+    if (ln is not None or lt is not None) and normal is not None:
+        force = np.zeros((len(i), dim))
+        if ln is not None:
+            force -= data[:, cols.fields[ln][None]][:, None] * normal
+            used.add(ln)
+        if lt is not None and cols.vector(lt) is not None:
+            force += _map_vectors(data, cols.vector(lt), dim, lt, path)
+            used.add(lt)
+        kw["lubrication_force"] = force
+    rn = find("norm of the normal repulsive force")
+    if rn is not None and normal is not None:
+        kw["repulsive_force"] = -data[:, cols.fields[rn][None]][:, None] * normal
+        used.add(rn)
+    for key, label in cols.order:
+        if key in used or "mobiliz" in key or "mobilis" in key:
+            continue
+        entry = cols.fields[key]
+        idx = [entry[c] for c in entry]
+        props[label] = data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+    try:
+        return Contacts(i, j, properties=props, **kw)
+    except ValidationError as exc:
+        raise FormatError(f"invalid interaction block: {exc}", path) from None
+
+
+def read_lfdem(par_path, int_path=None, *, headers: bool = False) -> Iterator[Snapshot]:
+    """Read LF-DEM particle (and interaction) files as snapshots, one per output block.
+
+    Parameters
+    ----------
+    par_path : str or os.PathLike
+        The particle file ``par_*.dat`` (plain or gzip-compressed).
+    int_path : str or os.PathLike, optional
+        The matching interaction file ``int_*.dat``.  Blocks are matched by
+        their cumulated strain; a particle block without an interaction block
+        (LF-DEM writes none when there are no interactions) gets an empty
+        contact list.  Without ``int_path`` the snapshots have no contacts.
+    headers : bool
+        When True, yield ``(snapshot, block_header)`` pairs, the header a dict
+        with ``strain``, ``shear_disp``, ``shear_rate`` and, in
+        stress-controlled runs, ``target_stress``, ``time``, ``theta``, plus
+        the run header entries (``np``, ``VF``, ``Lx``, ``Ly``, ``Lz``,
+        ``version``, ``units``).
+
+    Yields
+    ------
+    Snapshot
+        ``positions`` (N, d) in contactnet axes (see the module notes),
+        ``radii``, ``ids`` (LF-DEM particle index), ``velocities``,
+        ``angular_velocities``, ``species`` (rank of the radius when the
+        system has at most four sizes), ``strain``, ``time`` (when the block
+        gives it), the box with the block's Lees–Edwards offset as tilt,
+        ``properties`` (``angle`` and any further columns by their
+        description), and contacts with states, forces, branch vectors and a
+        ``gap`` property.
+
+    Raises
+    ------
+    FormatError
+        An unrecognised header line, a row with the wrong number of columns, a
+        non-numeric value, a missing required column (radius, position,
+        particle labels), an interaction naming a particle that is not in the
+        frame, a particle count differing from ``# np``, or interaction blocks
+        that match no particle block; the message names file and line.
+
+    Examples
+    --------
+    >>> for snap in read_lfdem("par_D2N500.dat", "int_D2N500.dat"):  # doctest: +SKIP
+    ...     print(snap.strain, len(snap.contacts))
+
+    Notes
+    -----
+    Streaming: memory is bounded by one block of each file.  Parsing is
+    O(rows) with one numpy conversion per block.
+
+    References
+    ----------
+    R. Mari, R. Seto, J. F. Morris, M. M. Denn, J. Rheol. 58, 1693 (2014)
+    (LF-DEM); the output format is that of the LF-DEM source
+    (github.com/ryseto/LF_DEM, ``Simulation::outputParFileTxt``,
+    ``outputIntFileTxt``, ``getSnapshotHeader``, ``OutputData``).
+    """
+    par = _Parser(par_path, "particle")
+    inter = _Parser(int_path, "interaction") if int_path is not None else None
+    try:
+        yield from _iterate(par, inter, headers)
+    finally:
+        par.close()
+        if inter is not None:
+            inter.close()
+
+
+def _dimension(par: _Parser) -> int:
+    cp = par.columns.vector("position")
+    if cp is None:
+        raise FormatError("the particle file header has no 'position' columns", par.path)
+    if cp[1] is None:
+        return 2
+    ly = par.run.get("Ly")
+    return 2 if ly == 0.0 else 3
+
+
+def _iterate(par: _Parser, inter: _Parser | None, headers: bool):
+    dim = _dimension(par)
+    iblocks = inter.blocks() if inter is not None else None
+    pending = None
+    np_header = par.run.get("np")
+    for header, line, data in par.blocks():
+        if np_header is not None and data.shape[0] != int(np_header):
+            raise FormatError(f"snapshot has {data.shape[0]} particles; the file header says np {int(np_header)}",
+                              par.path, line)
+        positions, radii, ids, kw, props = _particle_frame(par, header, data, dim)
+        box = _box(par, header, dim)
+        contacts = None
+        if iblocks is not None:
+            if pending is None:
+                pending = next(iblocks, None)
+            contacts = Contacts(np.zeros(0, np.int64), np.zeros(0, np.int64))
+            if pending is not None:
+                ih, iline, idata = pending
+                if _same_strain(ih["strain"], header["strain"]):
+                    if "n_rows" in ih and ih["n_rows"] != idata.shape[0]:
+                        raise FormatError(f"interaction block announces {ih['n_rows']} rows but holds "
+                                          f"{idata.shape[0]}", inter.path, iline)
+                    contacts = _contacts(inter, idata, radii, _indexer(ids, inter.path, iline), dim)
+                    pending = None
+                elif ih["strain"] < header["strain"] and not _same_strain(ih["strain"], header["strain"]):
+                    raise FormatError(f"interaction block at strain {ih['strain']} matches no particle block "
+                                      f"(the particle file is at strain {header['strain']})", inter.path, iline)
+        try:
+            snap = Snapshot(positions, radii, box, contacts=contacts, ids=ids, time=header.get("time"),
+                            strain=header["strain"], properties=props, **kw)
+        except ValidationError as exc:
+            raise FormatError(f"invalid snapshot: {exc}", par.path, line) from None
+        if headers:
+            info = dict(par.run)
+            info["units"] = par.units
+            info.update({k: v for k, v in header.items() if k != "n_rows"})
+            yield snap, info
+        else:
+            yield snap
+    if iblocks is not None:
+        left = pending if pending is not None else next(iblocks, None)
+        if left is not None:
+            raise FormatError(f"interaction block at strain {left[0]['strain']} has no particle block",
+                              inter.path, left[1])
+
+
+def _same_strain(a, b) -> bool:
+    return a == b or math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+
+
+def _indexer(ids, path, line):
+    if np.array_equal(ids, np.arange(len(ids))):
+        def index_of(labels):
+            bad = (labels < 0) | (labels >= len(ids))
+            if bad.any():
+                k = int(np.argmax(bad))
+                raise FormatError(f"interaction {k} names particle {labels[k]}; the frame has particles "
+                                  f"0..{len(ids) - 1}", path, line)
+            return labels
+        return index_of
+    order = np.argsort(ids)
+    sorted_ids = ids[order]
+
+    def index_of(labels):
+        pos = np.searchsorted(sorted_ids, labels)
+        pos = np.clip(pos, 0, len(ids) - 1)
+        bad = sorted_ids[pos] != labels
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise FormatError(f"interaction {k} names particle {labels[k]}, which is not in the frame", path, line)
+        return order[pos]
+    return index_of
+
+
+def read_lfdem_data(data_path) -> dict:
+    """Read an LF-DEM time-series file (``data_*.dat``, older ``rheo_*.dat``).
+
+    Parameters
+    ----------
+    data_path : str or os.PathLike
+        The file (plain or gzip-compressed).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One entry per column description of the header, in file order, named
+        exactly as the header names it (``"time"``, ``"cumulated shear
+        strain"``, ``"shear rate"``, ``"viscosity"``, ``"Viscosity(contact)"``,
+        ...): shape (n_rows,) for a single column, (n_rows, width) for a
+        multi-column entry such as ``"shear strain"`` (3).  LF-DEM's ``n``
+        placeholders become NaN.  Values are in LF-DEM's axes and units
+        (``# data in ... units.``): the shear stress is its xz component.
+
+    Raises
+    ------
+    FormatError
+        An unrecognised header line, a row with the wrong number of columns or
+        a non-numeric value (file and line named).
+
+    Examples
+    --------
+    >>> ts = read_lfdem_data("data_D2N500.dat")  # doctest: +SKIP
+    >>> ts["viscosity"].mean()  # doctest: +SKIP
+    """
+    parser = _Parser(data_path, "data")
+    try:
+        rows = []
+        first = None
+        line = parser._pending
+        if line is not None:
+            raise FormatError(f"unexpected header line {line[0]!r} after the column descriptions", parser.path,
+                              line[1])
+        while True:
+            text = parser._readline()
+            if not text:
+                break
+            s = text.strip()
+            if not s:
+                continue
+            if s.startswith("#"):
+                raise FormatError(f"unexpected comment line {s!r} among the data rows", parser.path,
+                                  parser.lineno)
+            if first is None:
+                first = parser.lineno
+            rows.append(s)
+        data = parser._parse_rows(rows, parser.columns.ncols, first)
+    finally:
+        parser.close()
+    out = {}
+    for key, label in parser.columns.order:
+        entry = parser.columns.fields[key]
+        idx = [entry[c] for c in entry]
+        out[label] = data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+    return out

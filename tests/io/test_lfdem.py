@@ -1,0 +1,207 @@
+"""LF-DEM readers: three layouts of LF-DEM's output, conventions, malformed files."""
+
+import gzip
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+from contactnet.errors import FormatError
+from contactnet.io import read_lfdem, read_lfdem_data
+
+DATA = os.path.join(os.path.dirname(__file__), "..", "data", "lfdem")
+VARIANTS = ["rate", "stress", "old"]
+
+
+def files(v):
+    return os.path.join(DATA, f"par_{v}.dat"), os.path.join(DATA, f"int_{v}.dat")
+
+
+def frames(v):
+    snaps = list(read_lfdem(*files(v)))
+    return snaps[1:] if v == "stress" else snaps   # the stress run has an extra contact-free frame at strain 0
+
+
+@pytest.mark.parametrize("v", VARIANTS)
+def test_geometry_and_lees_edwards(v):
+    snaps = frames(v)
+    assert [s.strain for s in snaps] == [0.2, 0.35]
+    for s, disp in zip(snaps, (2.0, 3.5)):
+        assert s.dim == 2
+        assert s.box.tilt == disp                      # '# shear disp' (or 2nd number of the old header)
+        np.testing.assert_array_equal(s.box.lengths, [10.0, 10.0])
+        np.testing.assert_array_equal(s.box.origin, [-5.0, -5.0])
+        np.testing.assert_array_equal(s.radii, [1, 1, 1, 1.4, 1.4, 1.4])
+        np.testing.assert_array_equal(s.species, [0, 0, 0, 1, 1, 1])
+        np.testing.assert_array_equal(s.ids, np.arange(6))
+        # the file's (x, z) become contactnet's (x, y): particle 0 is at x = -3, z = 4.2 in every file
+        np.testing.assert_array_equal(s.positions[0], [-3.0, 4.2])
+        # branch vectors from the file (gap and normal) equal the minimum image under the LE tilt
+        c = s.contacts
+        mi = s.box.minimum_image(s.positions[c.j] - s.positions[c.i])
+        np.testing.assert_allclose(c.branch, mi, atol=2e-5)
+    # pair (0, 1) crosses the sheared boundary: without the tilt the minimum image would be wrong
+    s = snaps[0]
+    naive = s.box.with_tilt(0.0).minimum_image(s.positions[1] - s.positions[0])
+    assert np.linalg.norm(naive - s.contacts.branch[0]) > 1.0
+
+
+@pytest.mark.parametrize("v", VARIANTS)
+def test_states_forces_and_signs(v):
+    s = frames(v)[0]
+    c = s.contacts
+    np.testing.assert_array_equal(c.i, [0, 2, 3, 4])
+    np.testing.assert_array_equal(c.j, [1, 3, 4, 5])
+    # LF-DEM states 2, 3, 1, 0 -> contactnet non-sliding, sliding, frictionless, lubricated
+    np.testing.assert_array_equal(c.state, [2, 1, 3, 0])
+    np.testing.assert_array_equal(c.normal_force, [12.5, 25.0, 4.0, 0.0])
+    n = c.branch / np.linalg.norm(c.branch, axis=1)[:, None]
+    np.testing.assert_allclose(n[0], [0.6, 0.8], atol=1e-6)
+    # tangential parts are perpendicular to the normal; the sliding pair sits at mu = 0.2
+    assert np.abs(np.sum(c.tangential_force * n, axis=1)).max() < 1e-5
+    np.testing.assert_allclose(np.linalg.norm(c.tangential_force, axis=1), [3.0, 5.0, 0.0, 0.0], atol=1e-5)
+    # force BY j ON i: a repulsive normal force pushes i away from j (along -n)
+    f = s.contact_forces()
+    assert np.dot(f[0], n[0]) == pytest.approx(-12.5, abs=1e-5)
+    # lubrication: normal part positive for compression -> -f n, plus the tangential part
+    np.testing.assert_allclose(np.sum(c.lubrication_force * n, axis=1), [-0.8, -1.1, 0.5, 2.0], atol=1e-5)
+    np.testing.assert_allclose(np.sum(c.repulsive_force * n, axis=1), [-0.4, -0.2, -0.7, -0.1], atol=1e-5)
+    np.testing.assert_allclose(c.properties["gap"], [-0.01, -0.02, -0.005, 0.05])
+
+
+@pytest.mark.parametrize("v", VARIANTS)
+def test_velocities_and_rotation_sign(v):
+    s = frames(v)[1]
+    k = 2 if v == "stress" else 1      # block number in the file (fixtures' velocities depend on it)
+    np.testing.assert_allclose(s.velocities[:, 0], 0.1 * np.arange(1, 7) + k)
+    np.testing.assert_allclose(s.velocities[:, 1], -0.02 * np.arange(6))
+    # contactnet's omega turns x towards y (= LF-DEM z): it is -omega_y
+    np.testing.assert_allclose(s.angular_velocities, -0.05 * (np.arange(6) - 2.5), atol=1e-12)
+    np.testing.assert_allclose(s.properties["angle"], -(0.3 * np.arange(6) + k), atol=1e-12)
+
+
+def test_all_layouts_agree():
+    ref = frames("rate")
+    for v in ("stress", "old"):
+        for a, b in zip(ref, frames(v)):
+            np.testing.assert_array_equal(a.positions, b.positions)
+            np.testing.assert_array_equal(a.contacts.state, b.contacts.state)
+            np.testing.assert_array_equal(a.contacts.tangential_force, b.contacts.tangential_force)
+            np.testing.assert_array_equal(a.contacts.lubrication_force, b.contacts.lubrication_force)
+
+
+def test_stress_controlled_headers_and_missing_interaction_block():
+    out = list(read_lfdem(*files("stress"), headers=True))
+    assert len(out) == 3
+    first, info = out[0]
+    assert len(first.contacts) == 0 and first.strain == 0.0
+    assert [h["shear_rate"] for _, h in out] == [0.8, 0.9, 0.7]
+    assert all(h["target_stress"] == 5.0 for _, h in out)
+    assert [s.time for s, _ in out] == [0.0, 0.24, 0.41]
+    assert info["units"] == "r" and info["np"] == 6 and info["version"].startswith("v2.3")
+    rate = list(read_lfdem(*files("rate"), headers=True))
+    assert rate[0][0].time is None and "target_stress" not in rate[0][1]
+
+
+def test_particles_only_and_gzip(tmp_path):
+    par, _ = files("rate")
+    gz = tmp_path / "par.dat.gz"
+    with open(par, "rb") as src, gzip.open(gz, "wb") as dst:
+        shutil.copyfileobj(src, dst)
+    a = list(read_lfdem(par))
+    b = list(read_lfdem(gz))
+    assert a[0].contacts is None and len(b) == 2
+    np.testing.assert_array_equal(a[1].positions, b[1].positions)
+
+
+def test_time_series():
+    ts = read_lfdem_data(os.path.join(DATA, "data_rate.dat"))
+    assert list(ts)[:4] == ["time", "cumulated shear strain", "shear rate", "viscosity"]
+    np.testing.assert_allclose(ts["viscosity"], [20, 21, 22, 23, 24])
+    assert ts["shear strain"].shape == (5, 3)
+    np.testing.assert_allclose(ts["shear strain"][:, 0], 0.05 * np.arange(5))
+    assert np.isnan(ts["shear stress"]).all()          # LF-DEM's 'n' placeholder
+    assert ts["theta shear"].shape == (5,)
+
+
+def _edit(tmp_path, name, old, new, count=1):
+    src = os.path.join(DATA, name)
+    text = open(src).read()
+    assert old in text, old
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, count))
+    return path
+
+
+def _line_of(path, needle):
+    for k, line in enumerate(open(path), start=1):
+        if needle in line:
+            return k
+    raise AssertionError(needle)
+
+
+def test_malformed_files(tmp_path):
+    par, inter = files("rate")
+    bad = _edit(tmp_path, "par_rate.dat", "# cumulated strain : 0.35", "# accumulated wobble : 0.35")
+    with pytest.raises(FormatError, match="unrecognised snapshot header") as e:
+        list(read_lfdem(bad))
+    assert e.value.line == _line_of(bad, "wobble") and e.value.path == str(bad)
+    bad = _edit(tmp_path, "par_rate.dat", "# VF 0.5", "# volume fraction please")
+    with pytest.raises(FormatError, match="unrecognised header line") as e:
+        list(read_lfdem(bad))
+    assert e.value.line == 3
+    bad = _edit(tmp_path, "par_rate.dat", "2 1 1.5 -1 0.3", "2 1 1.5 -1")
+    with pytest.raises(FormatError, match="row has 10 columns; the header describes 11") as e:
+        list(read_lfdem(bad))
+    assert e.value.line == _line_of(bad, "2 1 1.5 -1")
+    bad = _edit(tmp_path, "par_rate.dat", "2 1 1.5 -1 0.3", "2 1 1.5 abc 0.3")
+    with pytest.raises(FormatError, match="non-numeric value 'abc'") as e:
+        list(read_lfdem(bad))
+    assert e.value.line == _line_of(bad, "abc")
+    bad = _edit(tmp_path, "par_rate.dat", "#2: radius", "#2: size")
+    with pytest.raises(FormatError, match="no 'radius'"):
+        list(read_lfdem(bad))
+    bad = _edit(tmp_path, "par_rate.dat", "#3: position x", "#4: position x")
+    with pytest.raises(FormatError, match="expected #3"):
+        list(read_lfdem(bad))
+    bad = _edit(tmp_path, "int_rate.dat", "\n4 5 0 ", "\n4 9 0 ")
+    with pytest.raises(FormatError, match="names particle 9"):
+        list(read_lfdem(par, bad))
+    bad = _edit(tmp_path, "int_rate.dat", "\n4 5 0 ", "\n4 5 7 ")
+    with pytest.raises(FormatError, match="contact state 7"):
+        list(read_lfdem(par, bad))
+    bad = _edit(tmp_path, "int_rate.dat", "# cumulated strain : 0.35", "# cumulated strain : 0.3")
+    with pytest.raises(FormatError, match="strain 0.3 .*no particle block|matches no particle block"):
+        list(read_lfdem(par, bad))
+    bad = _edit(tmp_path, "int_old.dat", "# 0.35 4 0.35", "# 0.35 5 0.35")
+    with pytest.raises(FormatError, match="announces 5 rows but holds 4"):
+        list(read_lfdem(files("old")[0], bad))
+    bad = _edit(tmp_path, "par_old.dat", "# 0.35 3.5 1 0 0.35", "# 0.35 3.5 1")
+    with pytest.raises(FormatError, match="3 numbers; expected 5"):
+        list(read_lfdem(bad))
+    bad = _edit(tmp_path, "par_rate.dat", "# np 6", "# np 7")
+    with pytest.raises(FormatError, match="np 7"):
+        list(read_lfdem(bad))
+    bad = _edit(tmp_path, "par_rate.dat", "# flow_type simple_shear", "# flow_type extension")
+    with pytest.raises(FormatError, match="extensional"):
+        list(read_lfdem(bad))
+    bad = _edit(tmp_path, "data_rate.dat", "#3: shear rate", "shear rate")
+    with pytest.raises(FormatError, match="data row before the column descriptions"):
+        read_lfdem_data(bad)
+    bad = tmp_path / "empty.dat"
+    bad.write_text("# LF_DEM version v1\n")
+    with pytest.raises(FormatError, match="no column descriptions"):
+        list(read_lfdem(bad))
+
+
+def test_truncated_last_block_is_an_error(tmp_path):
+    par, _ = files("rate")
+    lines = open(par).read().splitlines(keepends=True)
+    path = tmp_path / "par_cut.dat"
+    path.write_text("".join(lines[:-1]) + lines[-1][:8])   # cut inside the last row
+    with pytest.raises(FormatError, match="row has"):
+        list(read_lfdem(path))
+    path.write_text("".join(lines[:-1]))                   # a whole row missing
+    with pytest.raises(FormatError, match="5 particles; the file header says np 6"):
+        list(read_lfdem(path))
