@@ -7,7 +7,7 @@ from contactnet import Box, Contacts, Snapshot
 from contactnet.errors import ValidationError
 from contactnet.fabric import (_kernels, particle_stress_values, particle_stresslets, stress_correlation,
                                stress_correlation_from_arrays, velocity_correlation)
-from contactnet.fabric._common import cell_grid, fractional_wrapped
+from contactnet.fabric._common import pair_grid
 
 
 @settings(max_examples=20, deadline=None)
@@ -21,16 +21,14 @@ def test_pair_product_kernel_matches_naive(seed, d, tilt):
     fluct, mean = rng.normal(size=n), rng.uniform(0.5, 2.0, n)
     r_max = 0.5 * box.plane_spacings().min()
     num, den, cnt = (np.zeros((6, 1)) for _ in range(3))
-    _kernels.pair_product_sums(pos, fractional_wrapped(box, pos), box.cell, box.periodic, cell_grid(box, r_max),
-                               fluct, mean, r_max, 6, 1, num, den, cnt)
+    _kernels.pair_product_sums(*pair_grid(box, pos, r_max), fluct, mean, r_max, 6, 1, num, den, cnt)
     wn, wd, wc = naive.pair_product_sums_naive(pos, box.cell, box.periodic, fluct, mean, r_max, 6)
     np.testing.assert_allclose(num[:, 0], wn, atol=1e-10)
     np.testing.assert_allclose(den[:, 0], wd, atol=1e-10)
     np.testing.assert_array_equal(cnt[:, 0], wc)
     # the angle-resolved sums add up to the angular average
     num4, den4, cnt4 = (np.zeros((6, 4)) for _ in range(3))
-    _kernels.pair_product_sums(pos, fractional_wrapped(box, pos), box.cell, box.periodic, cell_grid(box, r_max),
-                               fluct, mean, r_max, 6, 4, num4, den4, cnt4)
+    _kernels.pair_product_sums(*pair_grid(box, pos, r_max), fluct, mean, r_max, 6, 4, num4, den4, cnt4)
     np.testing.assert_allclose(num4.sum(1), wn, atol=1e-10)
     np.testing.assert_array_equal(cnt4.sum(1), wc)
 
@@ -95,11 +93,8 @@ def test_layer_kernel_matches_naive(seed, d, tilt):
     pos = rng.uniform(0, 1, (n, d)) * L
     vals = rng.normal(size=n)
     band = 1.1
-    n_cells = cell_grid(box, band)
-    n_cells[0] = 1
     num, cnt = np.zeros(7), np.zeros(7)
-    _kernels.layer_pair_sums(pos, fractional_wrapped(box, pos), box.cell, box.periodic, n_cells, vals, band,
-                             L[0] / 2, 7, num, cnt)
+    _kernels.layer_pair_sums(*pair_grid(box, pos, band, single_x=True), vals, band, L[0] / 2, 7, num, cnt)
     wn, wc = naive.layer_pair_sums_naive(pos, box.cell, box.periodic, vals, band, L[0] / 2, 7)
     np.testing.assert_allclose(num, wn, atol=1e-10)
     np.testing.assert_array_equal(cnt, wc)

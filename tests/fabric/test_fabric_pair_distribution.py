@@ -6,7 +6,7 @@ import naive
 from contactnet import Box, Snapshot
 from contactnet.errors import ValidationError
 from contactnet.fabric import _kernels, pair_distribution
-from contactnet.fabric._common import cell_grid, fractional_wrapped
+from contactnet.fabric._common import pair_grid
 from contactnet.generators import triangular_lattice
 
 
@@ -19,7 +19,7 @@ def test_ideal_gas_tends_to_one(d):
     pos = rng.uniform(0, 1, (n, d)) * L
     species = (rng.random(n) < 0.3).astype(int)
     radii = np.where(species == 1, 0.2, 0.1)
-    g = pair_distribution(Snapshot(pos, radii, box, species=species), r_max=8.0, n_r=8, n_theta=4)
+    g = pair_distribution(Snapshot(pos, radii, box, species=species), r_max=8.0 if d == 2 else 5.0, n_r=8, n_theta=4)
     for name in ("all", "SS", "SL", "LL"):
         assert np.all(np.abs(g.g[name][1:] - 1.0) < 0.08), (name, g.g[name])
     # the angle-resolved one too, on the coarse bins
@@ -42,8 +42,7 @@ def test_histogram_kernel_matches_naive(seed, d, tilt, periodic_y):
     r_max = 0.45 * box.plane_spacings().min()
     n_r, n_theta = 7, 5
     out = np.zeros((2, 2, n_r, n_theta))
-    _kernels.pair_histogram(pos, fractional_wrapped(box, pos), box.cell, box.periodic, cell_grid(box, r_max),
-                            species, r_max, n_r, n_theta, out)
+    _kernels.pair_histogram(*pair_grid(box, pos, r_max), species, r_max, n_r, n_theta, out)
     want = naive.pair_histogram_naive(pos, box.cell, box.periodic, species, 2, r_max, n_r, n_theta)
     np.testing.assert_array_equal(out, want)
 

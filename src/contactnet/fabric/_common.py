@@ -79,6 +79,34 @@ def cell_grid(box, cutoff: float):
     return n_cells
 
 
+def pair_grid(box, positions, cutoff: float, single_x: bool = False):
+    """Inputs of the pair-loop kernels, always in three columns.
+
+    2D boxes are padded with a zero z coordinate on a non-periodic unit z
+    axis, so one scalar 3D minimum-image loop serves both dimensions.
+    Returns ``(positions3, frac3, cell3, periodic3, n_cells3)``; with
+    ``single_x`` the grid has one cell along x (every flow separation seen).
+    """
+    d = box.dim
+    n_cells = cell_grid(box, cutoff)
+    if single_x:
+        n_cells[0] = 1
+    frac = fractional_wrapped(box, positions)
+    if d == 3:
+        return (np.ascontiguousarray(positions, dtype=np.float64), frac, np.ascontiguousarray(box.cell),
+                np.ascontiguousarray(box.periodic), n_cells)
+    n = len(positions)
+    pos3 = np.zeros((n, 3))
+    pos3[:, :2] = positions
+    frac3 = np.zeros((n, 3))
+    frac3[:, :2] = frac
+    cell3 = np.eye(3)
+    cell3[:2, :2] = box.cell
+    periodic3 = np.zeros(3, dtype=bool)
+    periodic3[:2] = box.periodic
+    return pos3, frac3, cell3, periodic3, np.array([n_cells[0], n_cells[1], 1], np.int64)
+
+
 def fractional_wrapped(box, positions):
     frac = box.fractional(positions)
     per = box.periodic

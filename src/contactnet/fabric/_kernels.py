@@ -9,14 +9,15 @@ Pair loops share one cell structure (:func:`cell_table`): particles sorted
 by cell in fractional coordinates, and for every cell the flat indices of its
 distinct neighbour cells (``-1`` where a non-periodic wall cuts the stencil).
 Each unordered pair ``p < q`` is visited once; pair vectors go through the
-box's minimum-image rule (:func:`contactnet._kernels.wrap_vector`).
+box's minimum-image rule (the scalar :func:`_image3`, the same arithmetic as
+:func:`contactnet._kernels.wrap_vector`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .._kernels import _neighbour_offsets, cell_assign, wrap_vector
+from .._kernels import _neighbour_offsets, cell_assign
 from .._numba import njit
 
 TWO_PI = 2.0 * np.pi
@@ -116,6 +117,10 @@ def angular_histogram(branch, pair_class, use, n_bins, out):
 # ----------------------------------------------------------------------
 # cell structure shared by the pair loops
 # ----------------------------------------------------------------------
+# The pair kernels take three-column positions (2D padded with z = 0 on a
+# non-periodic unit axis, see ``_common.pair_grid``) so that one scalar
+# minimum-image loop serves both dimensions; scalar code is ~3x faster than
+# looping over a runtime dimension.
 @njit
 def cell_table(frac, n_cells, periodic):
     """Sort particles by cell and tabulate each cell's neighbour cells.
@@ -165,146 +170,200 @@ def cell_table(frac, n_cells, periodic):
     return cell_of, head, order, table
 
 
+@njit(inline="always")
+def _image3(dx, dy, dz, lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz):
+    """The minimum-image rule of SPEC.md section 1 on scalars (z, then y, then x).
+
+    Box scalars come from :func:`_geometry`, unpacked once per kernel so that
+    the compiler keeps them in registers.  Multiplying by the inverse length
+    instead of dividing can change the image only for a pair exactly half a
+    box apart, where both images are equally short and lie beyond every
+    cut-off the callers allow.
+    """
+    if pz:
+        s = np.floor(dz * ilz + 0.5)
+        dz -= s * lz
+        dy -= s * yz
+        dx -= s * xz
+    if py:
+        s = np.floor(dy * ily + 0.5)
+        dy -= s * ly
+        dx -= s * xy
+    if px:
+        dx -= np.floor(dx * ilx + 0.5) * lx
+    return dx, dy, dz
+
+
+@njit
+def _geometry(cell, periodic):
+    """Scalars of a (3, 3) cell for :func:`_image3`."""
+    return (cell[0, 0], cell[1, 1], cell[2, 2], cell[0, 1], cell[0, 2], cell[1, 2],
+            1.0 / cell[0, 0], 1.0 / cell[1, 1], 1.0 / cell[2, 2], periodic[0], periodic[1], periodic[2])
+
+
+@njit
+def _sorted_positions(positions, order):
+    """Positions gathered in cell order, so the pair loops read memory sequentially."""
+    n = positions.shape[0]
+    ps = np.empty((n, 3))
+    for s in range(n):
+        p = order[s]
+        ps[s, 0] = positions[p, 0]
+        ps[s, 1] = positions[p, 1]
+        ps[s, 2] = positions[p, 2]
+    return ps
+
+
+@njit
+def _bin_angle(dx, dy, n_theta):
+    """Bins of the in-plane angles of ``(dx, dy)`` and of its reverse, over ``[0, 2 pi)``."""
+    theta = np.arctan2(dy, dx)
+    if theta < 0.0:
+        theta += TWO_PI
+    dth = TWO_PI / n_theta
+    k1 = np.int64(theta / dth)
+    if k1 >= n_theta:
+        k1 = n_theta - 1
+    t2 = theta + np.pi
+    if t2 >= TWO_PI:
+        t2 -= TWO_PI
+    k2 = np.int64(t2 / dth)
+    if k2 >= n_theta:
+        k2 = n_theta - 1
+    return k1, k2
+
+
 @njit
 def center_pairs(positions, frac, cell, periodic, n_cells, rcut, capacity):
-    """Pairs ``p < q`` with centre distance ``|r_pq| < rcut``.
+    """Every unordered pair with centre distance ``|r_ij| < rcut``, once (three-column inputs).
 
-    Returns ``(i, j, branch, count)``; when ``count > capacity`` the output is
-    incomplete and the caller retries with ``capacity = count``.
+    ``i`` is not always below ``j``; ``branch = r_j - r_i``.
+    Returns ``(i, j, branch (capacity, 3), count)``; when ``count > capacity``
+    the output is incomplete and the caller retries with ``capacity = count``.
     """
-    n, d = positions.shape
+    n = positions.shape[0]
     cell_of, head, order, table = cell_table(frac, n_cells, periodic)
     n_off = table.shape[1]
+    ps = _sorted_positions(positions, order)
+    lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     out_i = np.empty(capacity, np.int64)
     out_j = np.empty(capacity, np.int64)
-    out_b = np.empty((capacity, d), np.float64)
-    dr = np.empty(d)
+    out_b = np.empty((capacity, 3), np.float64)
     rc2 = rcut * rcut
     count = 0
-    for p in range(n):
+    for sp in range(n):
+        p = order[sp]
         c = cell_of[p]
+        xp = ps[sp, 0]
+        yp = ps[sp, 1]
+        zp = ps[sp, 2]
         for m in range(n_off):
             nc = table[c, m]
             if nc < 0:
                 continue
-            for s in range(head[nc], head[nc + 1]):
+            # each unordered pair once: from the one earlier in cell order
+            for s in range(max(head[nc], sp + 1), head[nc + 1]):
                 q = order[s]
-                if q <= p:
-                    continue
-                for a in range(d):
-                    dr[a] = positions[q, a] - positions[p, a]
-                wrap_vector(dr, cell, periodic)
-                r2 = 0.0
-                for a in range(d):
-                    r2 += dr[a] * dr[a]
-                if r2 < rc2:
+                dx, dy, dz = _image3(ps[s, 0] - xp, ps[s, 1] - yp, ps[s, 2] - zp,
+                                     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz)
+                if dx * dx + dy * dy + dz * dz < rc2:
                     if count < capacity:
                         out_i[count] = p
                         out_j[count] = q
-                        for a in range(d):
-                            out_b[count, a] = dr[a]
+                        out_b[count, 0] = dx
+                        out_b[count, 1] = dy
+                        out_b[count, 2] = dz
                     count += 1
     return out_i, out_j, out_b, count
 
 
 @njit
 def pair_histogram(positions, frac, cell, periodic, n_cells, species, r_max, n_r, n_theta, out):
-    """Ordered-pair counts by species, distance and in-plane angle.
+    """Ordered-pair counts by species, distance and in-plane angle (three-column inputs).
 
-    For each unordered pair ``p < q`` with ``|r_pq| < r_max``:
+    For each unordered pair ``(p, q)`` with ``|r_pq| < r_max``:
     ``out[s_p, s_q, k_r, k(theta_pq)] += 1`` and
     ``out[s_q, s_p, k_r, k(theta_pq + pi)] += 1``, with
     ``theta = atan2(r_y, r_x)`` in ``[0, 2 pi)``.  ``out`` (S, S, n_r, n_theta)
     is accumulated.
     """
-    n, d = positions.shape
+    n = positions.shape[0]
     cell_of, head, order, table = cell_table(frac, n_cells, periodic)
     n_off = table.shape[1]
-    dr = np.empty(d)
+    ps = _sorted_positions(positions, order)
+    lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     rm2 = r_max * r_max
-    dr_bin = r_max / n_r
-    dth = TWO_PI / n_theta
-    for p in range(n):
+    inv_bin = n_r / r_max
+    for sp in range(n):
+        p = order[sp]
         c = cell_of[p]
-        sp = species[p]
+        kp = species[p]
+        xp = ps[sp, 0]
+        yp = ps[sp, 1]
+        zp = ps[sp, 2]
         for m in range(n_off):
             nc = table[c, m]
             if nc < 0:
                 continue
-            for s in range(head[nc], head[nc + 1]):
+            # each unordered pair once: from the one earlier in cell order
+            for s in range(max(head[nc], sp + 1), head[nc + 1]):
                 q = order[s]
-                if q <= p:
-                    continue
-                for a in range(d):
-                    dr[a] = positions[q, a] - positions[p, a]
-                wrap_vector(dr, cell, periodic)
-                r2 = 0.0
-                for a in range(d):
-                    r2 += dr[a] * dr[a]
+                dx, dy, dz = _image3(ps[s, 0] - xp, ps[s, 1] - yp, ps[s, 2] - zp,
+                                     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz)
+                r2 = dx * dx + dy * dy + dz * dz
                 if r2 >= rm2:
                     continue
-                kr = np.int64(np.sqrt(r2) / dr_bin)
+                kr = np.int64(np.sqrt(r2) * inv_bin)
                 if kr >= n_r:
                     kr = n_r - 1
-                sq = species[q]
+                kq = species[q]
                 if n_theta == 1:
-                    out[sp, sq, kr, 0] += 1.0
-                    out[sq, sp, kr, 0] += 1.0
-                    continue
-                theta = np.arctan2(dr[1], dr[0])
-                if theta < 0.0:
-                    theta += TWO_PI
-                k1 = np.int64(theta / dth)
-                if k1 >= n_theta:
-                    k1 = n_theta - 1
-                t2 = theta + np.pi
-                if t2 >= TWO_PI:
-                    t2 -= TWO_PI
-                k2 = np.int64(t2 / dth)
-                if k2 >= n_theta:
-                    k2 = n_theta - 1
-                out[sp, sq, kr, k1] += 1.0
-                out[sq, sp, kr, k2] += 1.0
+                    out[kp, kq, kr, 0] += 1.0
+                    out[kq, kp, kr, 0] += 1.0
+                else:
+                    k1, k2 = _bin_angle(dx, dy, n_theta)
+                    out[kp, kq, kr, k1] += 1.0
+                    out[kq, kp, kr, k2] += 1.0
 
 
 @njit
 def pair_product_sums(positions, frac, cell, periodic, n_cells, fluct, mean, r_max, n_r, n_theta,
                       num, den, cnt):
-    """Pair sums for the stress correlation of seed 001 eq 3, one frame.
+    """Pair sums for the stress correlation of seed 001 eq 3, one frame (three-column inputs).
 
     For each unordered pair with ``|r_pq| < r_max``, at its distance bin and at
     both in-plane directions ``theta_pq`` and ``theta_pq + pi``:
     ``num += fluct_p fluct_q``, ``den += mean_p mean_q``, ``cnt += 1``.
     ``num``, ``den``, ``cnt`` (n_r, n_theta) are accumulated.
     """
-    n, d = positions.shape
+    n = positions.shape[0]
     cell_of, head, order, table = cell_table(frac, n_cells, periodic)
     n_off = table.shape[1]
-    dr = np.empty(d)
+    ps = _sorted_positions(positions, order)
+    lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     rm2 = r_max * r_max
-    dr_bin = r_max / n_r
-    dth = TWO_PI / n_theta
-    for p in range(n):
+    inv_bin = n_r / r_max
+    for sp in range(n):
+        p = order[sp]
         c = cell_of[p]
         fp = fluct[p]
         mp = mean[p]
+        xp = ps[sp, 0]
+        yp = ps[sp, 1]
+        zp = ps[sp, 2]
         for m in range(n_off):
             nc = table[c, m]
             if nc < 0:
                 continue
-            for s in range(head[nc], head[nc + 1]):
+            # each unordered pair once: from the one earlier in cell order
+            for s in range(max(head[nc], sp + 1), head[nc + 1]):
                 q = order[s]
-                if q <= p:
-                    continue
-                for a in range(d):
-                    dr[a] = positions[q, a] - positions[p, a]
-                wrap_vector(dr, cell, periodic)
-                r2 = 0.0
-                for a in range(d):
-                    r2 += dr[a] * dr[a]
+                dx, dy, dz = _image3(ps[s, 0] - xp, ps[s, 1] - yp, ps[s, 2] - zp,
+                                     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz)
+                r2 = dx * dx + dy * dy + dz * dz
                 if r2 >= rm2:
                     continue
-                kr = np.int64(np.sqrt(r2) / dr_bin)
+                kr = np.int64(np.sqrt(r2) * inv_bin)
                 if kr >= n_r:
                     kr = n_r - 1
                 ff = fp * fluct[q]
@@ -313,65 +372,54 @@ def pair_product_sums(positions, frac, cell, periodic, n_cells, fluct, mean, r_m
                     num[kr, 0] += 2.0 * ff
                     den[kr, 0] += 2.0 * mm
                     cnt[kr, 0] += 2.0
-                    continue
-                theta = np.arctan2(dr[1], dr[0])
-                if theta < 0.0:
-                    theta += TWO_PI
-                k1 = np.int64(theta / dth)
-                if k1 >= n_theta:
-                    k1 = n_theta - 1
-                t2 = theta + np.pi
-                if t2 >= TWO_PI:
-                    t2 -= TWO_PI
-                k2 = np.int64(t2 / dth)
-                if k2 >= n_theta:
-                    k2 = n_theta - 1
-                num[kr, k1] += ff
-                num[kr, k2] += ff
-                den[kr, k1] += mm
-                den[kr, k2] += mm
-                cnt[kr, k1] += 1.0
-                cnt[kr, k2] += 1.0
+                else:
+                    k1, k2 = _bin_angle(dx, dy, n_theta)
+                    num[kr, k1] += ff
+                    num[kr, k2] += ff
+                    den[kr, k1] += mm
+                    den[kr, k2] += mm
+                    cnt[kr, k1] += 1.0
+                    cnt[kr, k2] += 1.0
 
 
 @njit
 def layer_pair_sums(positions, frac, cell, periodic, n_cells, values, band, x_max, n_x, num, cnt):
-    """Pair sums along the flow axis for pairs in the same layer.
+    """Pair sums along the flow axis for pairs in the same layer (three-column inputs).
 
-    For each unordered pair with ``|dy| < band`` (and ``|dz| < band`` in 3D)
-    and ``|dx| < x_max``: ``num[k(|dx|)] += values_p values_q``,
-    ``cnt[k] += 1``.  ``n_cells`` must be 1 along x so that every ``dx`` is
-    seen.  ``num``, ``cnt`` (n_x,) are accumulated.
+    For each unordered pair with ``|dy| < band`` and ``|dz| < band`` (a
+    padded 2D input has ``dz = 0``) and ``|dx| < x_max``:
+    ``num[k(|dx|)] += values_p values_q``, ``cnt[k] += 1``.  ``n_cells`` must
+    be 1 along x so that every ``dx`` is seen.  ``num``, ``cnt`` (n_x,) are
+    accumulated.
     """
-    n, d = positions.shape
+    n = positions.shape[0]
     cell_of, head, order, table = cell_table(frac, n_cells, periodic)
     n_off = table.shape[1]
-    dr = np.empty(d)
-    width = x_max / n_x
-    for p in range(n):
+    ps = _sorted_positions(positions, order)
+    lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
+    inv_w = n_x / x_max
+    for sp in range(n):
+        p = order[sp]
         c = cell_of[p]
         vp = values[p]
+        xp = ps[sp, 0]
+        yp = ps[sp, 1]
+        zp = ps[sp, 2]
         for m in range(n_off):
             nc = table[c, m]
             if nc < 0:
                 continue
-            for s in range(head[nc], head[nc + 1]):
+            # each unordered pair once: from the one earlier in cell order
+            for s in range(max(head[nc], sp + 1), head[nc + 1]):
                 q = order[s]
-                if q <= p:
+                dx, dy, dz = _image3(ps[s, 0] - xp, ps[s, 1] - yp, ps[s, 2] - zp,
+                                     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz)
+                if abs(dy) >= band or abs(dz) >= band:
                     continue
-                for a in range(d):
-                    dr[a] = positions[q, a] - positions[p, a]
-                wrap_vector(dr, cell, periodic)
-                ok = True
-                for a in range(1, d):
-                    if abs(dr[a]) >= band:
-                        ok = False
-                if not ok:
-                    continue
-                ax = abs(dr[0])
+                ax = abs(dx)
                 if ax >= x_max:
                     continue
-                k = np.int64(ax / width)
+                k = np.int64(ax * inv_w)
                 if k >= n_x:
                     k = n_x - 1
                 num[k] += vp * values[q]

@@ -9,7 +9,7 @@ import numpy as np
 from .._validation import as_float_array, check_scalar
 from ..errors import ValidationError
 from . import _kernels
-from ._common import cell_grid, check_cutoff, check_snapshot, fractional_wrapped
+from ._common import check_cutoff, check_snapshot, pair_grid
 
 __all__ = ["NeighbourList", "neighbour_list", "BondOrder", "bond_order", "steinhardt", "hexatic",
            "REFERENCE_Q4_Q6", "classify_structure", "STRUCTURE_NAMES"]
@@ -75,16 +75,14 @@ def neighbour_list(snapshot, cutoff: float | None = None) -> NeighbourList:
     box = snapshot.box
     check_cutoff(box, cutoff, "cutoff")
     n = snapshot.n_particles
-    frac = fractional_wrapped(box, snapshot.positions)
-    n_cells = cell_grid(box, cutoff)
+    pos3, frac3, cell3, per3, n_cells = pair_grid(box, snapshot.positions, cutoff)
     capacity = 8 * n + 64
     while True:
-        i, j, b, count = _kernels.center_pairs(snapshot.positions, frac, box.cell, box.periodic, n_cells, cutoff,
-                                               capacity)
+        i, j, b, count = _kernels.center_pairs(pos3, frac3, cell3, per3, n_cells, cutoff, capacity)
         if count <= capacity:
             break
         capacity = int(count)
-    i, j, b = i[:count], j[:count], b[:count]
+    i, j, b = i[:count], j[:count], b[:count, :box.dim]
     src = np.concatenate([i, j])
     dst = np.concatenate([j, i])
     vec = np.concatenate([b, -b])

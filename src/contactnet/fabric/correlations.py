@@ -10,7 +10,7 @@ from .._validation import as_float_array, check_scalar
 from ..box import Box
 from ..errors import ValidationError
 from . import _kernels
-from ._common import cell_grid, check_cutoff, check_snapshot, fractional_wrapped
+from ._common import check_cutoff, check_snapshot, pair_grid
 from .stress import particle_stresslets
 
 __all__ = ["StressCorrelation", "stress_correlation", "stress_correlation_from_arrays", "particle_stress_values",
@@ -175,9 +175,8 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     cnt = np.zeros((n_r, n_theta))
     for k in range(t):
         box = boxes[k]
-        pos = np.ascontiguousarray(positions[k])
-        _kernels.pair_product_sums(pos, fractional_wrapped(box, pos), box.cell, box.periodic, cell_grid(box, r_max),
-                                   np.ascontiguousarray(fluct[k]), mean, r_max, n_r, n_theta, num, den, cnt)
+        _kernels.pair_product_sums(*pair_grid(box, positions[k], r_max), np.ascontiguousarray(fluct[k]), mean, r_max,
+                                   n_r, n_theta, num, den, cnt)
     r_edges = np.linspace(0.0, r_max, n_r + 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         s_theta = np.where(cnt > 0, num / den, np.nan)
@@ -378,10 +377,8 @@ def velocity_correlation(snapshots, component: str = "y", shear_rate: float | No
             raise ValidationError(f"'x_max' = {xm:g} exceeds half the box length {0.5 * box.lengths[0]:g}",
                                   name="x_max")
         check_cutoff(box, b, "band")
-        n_cells = cell_grid(box, b)
-        n_cells[0] = 1
-        _kernels.layer_pair_sums(snap.positions, fractional_wrapped(box, snap.positions), box.cell, box.periodic,
-                                 n_cells, np.ascontiguousarray(u), b, xm, n_x, num, cnt)
+        _kernels.layer_pair_sums(*pair_grid(box, snap.positions, b, single_x=True), np.ascontiguousarray(u), b, xm,
+                                 n_x, num, cnt)
         sq += float(np.dot(u, u))
         n_sq += len(u)
         x_max = xm

@@ -10,7 +10,7 @@ import numpy as np
 from .._validation import check_scalar
 from ..errors import ValidationError
 from . import _kernels
-from ._common import cell_grid, check_cutoff, check_snapshot, fractional_wrapped, pair_names, species_labels
+from ._common import check_cutoff, check_snapshot, pair_grid, pair_names, species_labels
 
 __all__ = ["PairDistribution", "pair_distribution"]
 
@@ -113,8 +113,7 @@ def pair_distribution(snapshot, r_max: float | None = None, n_r: int = 100, n_th
     codes, names = species_labels(snapshot)
     n_s = len(names)
     out = np.zeros((n_s, n_s, n_r, n_theta))
-    _kernels.pair_histogram(snapshot.positions, fractional_wrapped(box, snapshot.positions), box.cell,
-                            box.periodic, cell_grid(box, r_max), codes, r_max, n_r, n_theta, out)
+    _kernels.pair_histogram(*pair_grid(box, snapshot.positions, r_max), codes, r_max, n_r, n_theta, out)
     r_edges = np.linspace(0.0, r_max, n_r + 1)
     t_edges = np.linspace(0.0, 2 * np.pi, n_theta + 1)
     d = box.dim
