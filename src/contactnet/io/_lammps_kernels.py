@@ -7,7 +7,7 @@ byte offset where parsing stopped, so that the Python wrapper can raise a
 :class:`contactnet.errors.FormatError` naming the file and line.
 
 Float parsing is exact (correctly rounded, bit-identical to Python's
-``float()``) on Clinger's fast path: at most 19 significant digits whose
+``float()``) on Clinger's fast path: at most 18 significant digits whose
 integer value ``m`` satisfies ``m <= 2**53`` and a decimal exponent ``e``
 with ``10**|e|`` exactly representable (``|e| <= 22``, extended for small
 ``m``).  LAMMPS's default ``%g`` output and ``%.15g`` always qualify.  Any
@@ -150,7 +150,7 @@ def parse_float(buf, pos, limit, pow10, nan_word, inf_word, infinity_word):
             break
         any_digit = True
         d = c - 48
-        if nd < 19:
+        if nd < 18:
             if m > 0 or d > 0:
                 m = m * 10 + d
                 nd += 1
@@ -167,7 +167,7 @@ def parse_float(buf, pos, limit, pow10, nan_word, inf_word, infinity_word):
                 break
             any_digit = True
             d = c - 48
-            if nd < 19:
+            if nd < 18:
                 if m > 0 or d > 0:
                     m = m * 10 + d
                     nd += 1
