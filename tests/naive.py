@@ -547,6 +547,155 @@ def psi_naive(neighbour_vectors, k):
 # ======================================================================
 
 
+# --- Jeffrey & Onishi (1984) near-field functions, as tabulated (lambda = a_j / a_i)
+def _g1_xa(l):
+    return 2 * l ** 2 / (1 + l) ** 3
+
+
+def _g2_ya(l):
+    return 4 * l * (2 + l + 2 * l ** 2) / (15 * (1 + l) ** 3)
+
+
+def _g2_yb(l):
+    return -l * (4 + l) / (5 * (1 + l) ** 2)
+
+
+def _g2_yc(l):
+    return 2 * l / (5 * (1 + l))
+
+
+def _g4_yc(l):
+    return 4 * l ** 2 / (5 * (1 + l) ** 4)
+
+
+def jeffrey_onishi_pair(a_i, a_j, gap, delta):
+    """Leading-order resistances of one pair from the tabulated functions and
+    their symmetry relations, in units of 6 pi eta (forces) as dict
+    ``XA11, YA11, YB11, YB21, YC11, YC12, YC22``; ``gap`` reduced, clipped at 0."""
+    h = max(gap, 0.0)
+    x = 1.0 / (h + delta)
+    lg = math.log(x)
+    l = a_j / a_i
+    s = a_i + a_j
+    return {
+        "XA11": a_i * _g1_xa(l) * x,
+        "YA11": a_i * _g2_ya(l) * lg,
+        "YB11": -(2.0 / 3.0) * a_i ** 2 * _g2_yb(l) * lg,
+        # force on i from omega_j: JO's Y^B_21 = 4 l^2/(1+l)^2 g2_YB(1/l), scaled (a_i+a_j)^2/6
+        "YB21": -(s ** 2 / 6.0) * 4 * l ** 2 / (1 + l) ** 2 * _g2_yb(1.0 / l) * lg,
+        "YC11": (4.0 / 3.0) * a_i ** 3 * _g2_yc(l) * lg,
+        "YC12": (s ** 3 / 6.0) * _g4_yc(l) * lg,
+        "YC22": (4.0 / 3.0) * a_j ** 3 * _g2_yc(1.0 / l) * lg,
+    }
+
+
+def pair_resistance_naive(n, r, damping=0.0):
+    """Dense 6x6 G of a pair (force = -G q) by applying the force and torque
+    laws to each unit velocity: F_i = -(XA nn + YA tt)(U_i - U_j) - t (YB11 w_i + YB21 w_j),
+    F_j = -F_i, T_i = -YB11 t.(U_i - U_j) - YC11 w_i - YC12 w_j,
+    T_j = -YB21 t.(U_i - U_j) - YC12 w_i - YC22 w_j."""
+    n = np.asarray(n, float)
+    t = np.array([-n[1], n[0]])
+    g = np.zeros((6, 6))
+    for col in range(6):
+        q = np.zeros(6)
+        q[col] = 1.0
+        du = q[0:2] - q[3:5]
+        wi, wj = q[2], q[5]
+        fi = -((r["XA11"] + damping) * np.outer(n, n) + r["YA11"] * np.outer(t, t)) @ du \
+            - t * (r["YB11"] * wi + r["YB21"] * wj)
+        ti = -r["YB11"] * (t @ du) - r["YC11"] * wi - r["YC12"] * wj
+        tj = -r["YB21"] * (t @ du) - r["YC12"] * wi - r["YC22"] * wj
+        g[:, col] = -np.concatenate([fi, [ti], -fi, [tj]])
+    return g
+
+
+def assemble_dense(n, i, j, blocks, radii):
+    """Dense (3N, 3N): Stokes a, a, 4/3 a^3 on the diagonal plus every pair block."""
+    a = np.zeros((3 * n, 3 * n))
+    for p in range(n):
+        a[3 * p, 3 * p] = a[3 * p + 1, 3 * p + 1] = radii[p]
+        a[3 * p + 2, 3 * p + 2] = 4.0 / 3.0 * radii[p] ** 3
+    for e in range(len(i)):
+        idx = [3 * i[e], 3 * i[e] + 1, 3 * i[e] + 2, 3 * j[e], 3 * j[e] + 1, 3 * j[e] + 2]
+        a[np.ix_(idx, idx)] += blocks[e]
+    return a
+
+
+def pair_velocity_vector(q, i, j, branch_y, rate):
+    """(6,) generalised velocity of pair (i, j): non-affine q plus rate times
+    the Lees-Edwards affine motion (x velocity rate * r_ij,y of j relative to i,
+    spin -rate/2)."""
+    v = np.array([q[3 * i], q[3 * i + 1], q[3 * i + 2] - rate / 2,
+                  q[3 * j] + rate * branch_y, q[3 * j + 1], q[3 * j + 2] - rate / 2])
+    return v
+
+
+def generalised_forces_naive(n, i, j, normals, radii, fn, ft):
+    """Force and torque on every particle from pair forces -fn n + ft on i (opposite on j),
+    torques r x F at the contact points a_i n (on i) and -a_j n (on j)."""
+    out = np.zeros(3 * n)
+    for e in range(len(i)):
+        nv = np.asarray(normals[e], float)
+        f = -fn[e] * nv + np.asarray(ft[e], float)
+        ci = radii[i[e]] * nv
+        cj = -radii[j[e]] * nv
+        out[3 * i[e]:3 * i[e] + 2] += f
+        out[3 * i[e] + 2] += ci[0] * f[1] - ci[1] * f[0]
+        out[3 * j[e]:3 * j[e] + 2] -= f
+        out[3 * j[e] + 2] += cj[0] * (-f[1]) - cj[1] * (-f[0])
+    return out
+
+
+def contact_force_naive(n, gap, abar, stretch, kn, kt, mu, critical_load):
+    """(state, f_n, f_t vector, new stretch) of one touching pair, Cundall-Strack with the
+    Coulomb cap; critical_load > 0: friction only for f_n > F_CL with limit mu (f_n - F_CL)."""
+    n = np.asarray(n, float)
+    fn = kn * abar ** 2 * (-gap)
+    if critical_load > 0:
+        limit = mu * (fn - critical_load) if fn > critical_load else None
+    else:
+        limit = mu * fn if fn > 0 and mu > 0 else None
+    if limit is None or mu == 0:
+        return 3, fn, np.zeros(2), np.zeros(2)
+    s = np.asarray(stretch, float)
+    p = s - (s @ n) * n
+    if np.linalg.norm(p) > 0:
+        p = p * np.linalg.norm(s) / np.linalg.norm(p)
+    f = kt * abar * p
+    if np.linalg.norm(f) > limit:
+        scale = limit / np.linalg.norm(f)
+        return 1, fn, f * scale, p * scale
+    return 2, fn, f, p
+
+
+def edl_force_naive(dist, a_i, a_j, f0, debye):
+    """F_0 D* exp(-d/lambda) (d >= 0) or F_0 D* (d < 0), D* = 2 a_i a_j/(a_i + a_j) (a_s = 1)."""
+    d = dist - a_i - a_j
+    dstar = 2 * a_i * a_j / (a_i + a_j)
+    return f0 * dstar * (math.exp(-d / debye) if d >= 0 else 1.0)
+
+
+def sliding_velocity_naive(q, i, j, n, radii, branch_y, rate):
+    """Velocity of j's contact point relative to i's, along t = z x n."""
+    v = pair_velocity_vector(q, i, j, branch_y, rate)
+    t = np.array([-n[1], n[0]])
+    ci = v[0:2] + v[2] * radii[i] * t          # omega z x (a_i n) = a_i omega t
+    cj = v[3:5] - v[5] * radii[j] * t          # omega z x (-a_j n)
+    return (cj - ci) @ t
+
+
+def lees_edwards_wrap_naive(x, y, lx, ly, tilt):
+    """Map a point into [0, Lx) x [0, Ly): crossing y = Ly subtracts the tilt from x."""
+    while y >= ly:
+        y -= ly
+        x -= tilt
+    while y < 0:
+        y += ly
+        x += tilt
+    return x % lx, y
+
+
 # ======================================================================
 # io: LAMMPS text parsing (contactnet/io/_lammps_kernels.py)
 # ======================================================================

@@ -292,3 +292,136 @@ def overlap_push(n, i, j, branch, radii, margin, out):
             out[j[p], 0] += s * bx
             out[j[p], 1] += s * by
     return worst
+
+
+@njit
+def pair_geometry(i, j, branch, radii, cutoff, keep_out, dist_out, gaps_out, normals_out):
+    """Distance, reduced gap ``h = 2 (r - a_i - a_j)/(a_i + a_j)`` and unit
+    normal of every pair; ``keep_out[p]`` is ``h < cutoff``.  Returns the
+    number of kept pairs."""
+    m = i.shape[0]
+    kept = 0
+    for p in range(m):
+        bx = branch[p, 0]
+        by = branch[p, 1]
+        r = np.sqrt(bx * bx + by * by)
+        asum = radii[i[p]] + radii[j[p]]
+        h = 2.0 * (r - asum) / asum
+        dist_out[p] = r
+        gaps_out[p] = h
+        normals_out[p, 0] = bx / r
+        normals_out[p, 1] = by / r
+        keep_out[p] = h < cutoff
+        if h < cutoff:
+            kept += 1
+    return kept
+
+
+@njit
+def _dashpot_force(a, b, bry, nx, ny, gamma, q, rate, out):
+    """Normal dashpot force on i by j (vector) for velocities q (+ rate affine)."""
+    dux = q[3 * b] - q[3 * a] + rate * bry
+    duy = q[3 * b + 1] - q[3 * a + 1]
+    s = gamma * (dux * nx + duy * ny)
+    out[0] = s * nx
+    out[1] = s * ny
+
+
+@njit
+def stress_parts(i, j, branch, normals, blocks, q_h, q_c, q_r, fn_spring, ft, fr, gamma, out):
+    """The six (2, 2) virials ``sum r_ij (x) F_ij`` (engine units) that make
+    up the stress, into ``out`` (6, 2, 2):
+
+    0. lubrication driven by the shear (``q_h`` + affine, per unit rate),
+    1. contact spring forces + lubrication driven by them (``q_c``),
+    2. repulsive forces + lubrication driven by them (``q_r``),
+    3-5. the contact dashpot part of 0-2 (already included in 0-2).
+    """
+    for k in range(6):
+        for r in range(2):
+            for c in range(2):
+                out[k, r, c] = 0.0
+    m = i.shape[0]
+    v = np.empty(6)
+    f = np.empty(2)
+    d = np.empty(2)
+    for p in range(m):
+        a = i[p]
+        b = j[p]
+        bx = branch[p, 0]
+        by = branch[p, 1]
+        nx = normals[p, 0]
+        ny = normals[p, 1]
+        for part in range(3):
+            if part == 0:
+                q = q_h
+                rate = 1.0
+            elif part == 1:
+                q = q_c
+                rate = 0.0
+            else:
+                q = q_r
+                rate = 0.0
+            v[0] = q[3 * a]
+            v[1] = q[3 * a + 1]
+            v[2] = q[3 * a + 2] - 0.5 * rate
+            v[3] = q[3 * b] + rate * by
+            v[4] = q[3 * b + 1]
+            v[5] = q[3 * b + 2] - 0.5 * rate
+            for r in range(2):
+                acc = 0.0
+                for c in range(6):
+                    acc += blocks[p, r, c] * v[c]
+                f[r] = -acc
+            if part == 1:
+                f[0] += -fn_spring[p] * nx + ft[p, 0]
+                f[1] += -fn_spring[p] * ny + ft[p, 1]
+            elif part == 2:
+                f[0] += -fr[p] * nx
+                f[1] += -fr[p] * ny
+            out[part, 0, 0] += bx * f[0]
+            out[part, 0, 1] += bx * f[1]
+            out[part, 1, 0] += by * f[0]
+            out[part, 1, 1] += by * f[1]
+            if gamma[p] > 0.0:
+                _dashpot_force(a, b, by, nx, ny, gamma[p], q, rate, d)
+                out[3 + part, 0, 0] += bx * d[0]
+                out[3 + part, 0, 1] += bx * d[1]
+                out[3 + part, 1, 0] += by * d[0]
+                out[3 + part, 1, 1] += by * d[1]
+
+
+@njit
+def pair_outputs(i, j, branch, normals, blocks, q, rate, gamma, radii, in_contact, lub_out, fn_dash_out):
+    """Lubrication force ON i BY j without the dashpot (M, 2), dashpot normal
+    force magnitude (M,) (> 0 repulsive), for the total velocity; returns the
+    largest sliding speed at a contact point."""
+    m = i.shape[0]
+    v = np.empty(6)
+    d = np.empty(2)
+    slide_max = 0.0
+    for p in range(m):
+        a = i[p]
+        b = j[p]
+        v[0] = q[3 * a]
+        v[1] = q[3 * a + 1]
+        v[2] = q[3 * a + 2] - 0.5 * rate
+        v[3] = q[3 * b] + rate * branch[p, 1]
+        v[4] = q[3 * b + 1]
+        v[5] = q[3 * b + 2] - 0.5 * rate
+        nx = normals[p, 0]
+        ny = normals[p, 1]
+        _dashpot_force(a, b, branch[p, 1], nx, ny, gamma[p], q, rate, d)
+        for r in range(2):
+            acc = 0.0
+            for c in range(6):
+                acc += blocks[p, r, c] * v[c]
+            lub_out[p, r] = -acc - d[r]
+        fn_dash_out[p] = -(d[0] * nx + d[1] * ny)
+        if in_contact[p]:
+            tx = -ny
+            ty = nx
+            s = tx * (v[3] - v[0]) + ty * (v[4] - v[1]) - radii[a] * v[2] - radii[b] * v[5]
+            if abs(s) > slide_max:
+                slide_max = abs(s)
+    return slide_max

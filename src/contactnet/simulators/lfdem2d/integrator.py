@@ -107,6 +107,7 @@ class Engine:
         # stress in sigma_0 units from sum r (x) F in engine units
         self.stress_factor = 6.0 * math.pi / (self.area * MONOLAYER_DEPTH)
         self._rhs = np.empty((3 * self.n, 3))
+        self._parts = np.empty((6, 2, 2))
         self._tmp = np.empty(3 * self.n)
         # stability of the explicit contact springs: dt < R_contact / k
         amin = float(self.radii.min())
@@ -121,28 +122,30 @@ class Engine:
         return t - math.floor(t / self.lx) * self.lx
 
     def _pairs(self, state: EngineState):
-        i, j, b = self.search.pairs(state.positions, self.tilt(state.strain))
-        ai = self.radii[i]
-        aj = self.radii[j]
-        dist = np.sqrt(b[:, 0] ** 2 + b[:, 1] ** 2)
-        asum = ai + aj
-        gaps = 2.0 * (dist - asum) / asum
-        keep = gaps < self.config.lubrication_cutoff
-        if not keep.all():
-            i, j, b, ai, aj, dist, gaps = i[keep], j[keep], b[keep], ai[keep], aj[keep], dist[keep], gaps[keep]
-        normals = b / dist[:, None]
-        return i, j, b, ai, aj, dist, gaps, normals
+        i, j, b = self.search.pairs(state.positions, self.tilt(state.strain), sort=False)
+        m = len(i)
+        keep = np.empty(m, np.bool_)
+        dist = np.empty(m)
+        gaps = np.empty(m)
+        normals = np.empty((m, 2))
+        kept = _kernels.pair_geometry(i, j, b, self.radii, self.config.lubrication_cutoff, keep, dist, gaps, normals)
+        if kept < m:
+            i, j, b, dist, gaps, normals = i[keep], j[keep], b[keep], dist[keep], gaps[keep], normals[keep]
+        return i, j, b, dist, gaps, normals
 
-    def step(self, state: EngineState, max_strain_step: float = math.inf, advance: bool = True,
-             check_residual: bool = False) -> StepData:
-        """Solve the force balance at ``state`` and (if ``advance``) move it
-        by one Euler step, bounded so that the strain advances by at most
-        ``max_strain_step``.  Returns the data of the configuration before
-        the move."""
+    def step(self, state: EngineState, advance: bool = True, check_residual: bool = False) -> StepData:
+        """Solve the force and torque balance at ``state``.
+
+        Returns the :class:`StepData` of this configuration (forces, the
+        shear rate, velocities, stresses, the time step); with ``advance``
+        the state is then moved by one Euler step (:meth:`advance`).
+        """
         cfg = self.config
         n = self.n
-        i, j, b, ai, aj, dist, gaps, normals = self._pairs(state)
+        i, j, b, dist, gaps, normals = self._pairs(state)
         m = len(i)
+        ai = self.radii[i]
+        aj = self.radii[j]
         in_contact = gaps < 0.0
         keys = i * np.int64(n) + j
         stretch = np.zeros((m, 2))
@@ -176,41 +179,26 @@ class Engine:
         q_h = np.ascontiguousarray(sol[:, 0])
         q_c = np.ascontiguousarray(sol[:, 1])
         q_r = np.ascontiguousarray(sol[:, 2])
-        # pair forces from each velocity part (lubrication + dashpot)
-        f_h = np.empty((m, 2))
-        f_c = np.empty((m, 2))
-        f_r = np.empty((m, 2))
-        _kernels.pair_lubrication_forces(i, j, b, blocks, q_h, 1.0, f_h)
-        _kernels.pair_lubrication_forces(i, j, b, blocks, q_c, 0.0, f_c)
-        _kernels.pair_lubrication_forces(i, j, b, blocks, q_r, 0.0, f_r)
-        fc_vec = -fn_spring[:, None] * normals + ft
-        fr_vec = -fr[:, None] * normals
-        s_h = self._virial(b, f_h)
-        s_c = self._virial(b, f_c + fc_vec)
-        s_r = self._virial(b, f_r + fr_vec)
+        gamma = cfg.contact_relaxation * self.kn * abar * in_contact
+        parts = self._parts
+        _kernels.stress_parts(i, j, b, normals, blocks, q_h, q_c, q_r, fn_spring, ft, fr, gamma, parts)
+        parts = parts * self.stress_factor
         if cfg.control == "rate":
             rate = cfg.rate
         else:
-            a_coef = 0.5 * (s_h[0, 1] + s_h[1, 0]) + self.einstein
-            b_coef = 0.5 * (s_c[0, 1] + s_c[1, 0] + s_r[0, 1] + s_r[1, 0])
+            a_coef = 0.5 * (parts[0, 0, 1] + parts[0, 1, 0]) + self.einstein
+            b_coef = 0.5 * (parts[1, 0, 1] + parts[1, 1, 0] + parts[2, 0, 1] + parts[2, 1, 0])
             rate = (cfg.stress - b_coef) / a_coef
         q = rate * q_h + q_c + q_r
-        # dashpot normal force (part of the contact force), moved out of the lubrication force
-        du = self._relative_velocity(i, j, b, q, rate)
-        gamma = cfg.contact_relaxation * self.kn * abar * in_contact
-        dun = du[:, 0] * normals[:, 0] + du[:, 1] * normals[:, 1]
-        fn_dash = -gamma * dun
-        f_dash_vec = -fn_dash[:, None] * normals
-        lub = rate * f_h + f_c + f_r - f_dash_vec
-        s_dash = self._virial(b, f_dash_vec)
-        stress_h = rate * s_h
+        # the dashpot belongs to the contact force: move it out of the velocity-based parts
+        stress_h = rate * (parts[0] - parts[3])
         stress_h[0, 1] += rate * self.einstein
         stress_h[1, 0] += rate * self.einstein
-        # split the dashpot stress out of the velocity-based parts into "contact"
-        stress_c = s_c + s_dash
-        stress_h = stress_h - rate * self._virial(b, self._dash_part(i, j, b, q_h, 1.0, normals, gamma))
-        stress_c = stress_c - self._virial(b, self._dash_part(i, j, b, q_c, 0.0, normals, gamma))
-        stress_r = s_r - self._virial(b, self._dash_part(i, j, b, q_r, 0.0, normals, gamma))
+        stress_c = parts[1] - parts[4] + rate * parts[3] + parts[4] + parts[5]
+        stress_r = parts[2] - parts[5]
+        lub = np.empty((m, 2))
+        fn_dash = np.empty(m)
+        slide = _kernels.pair_outputs(i, j, b, normals, blocks, q, rate, gamma, self.radii, in_contact, lub, fn_dash)
         residual = 0.0
         if check_residual:
             total_rhs = rate * rhs[:, 0] + rhs[:, 1] + rhs[:, 2]
@@ -220,17 +208,9 @@ class Engine:
         # time step from the largest non-affine displacement (LF-DEM) and the spring stability
         qv = q.reshape(n, 3)
         v_max = max(float(np.sqrt(qv[:, 0] ** 2 + qv[:, 1] ** 2).max()),
-                    float(np.abs(qv[:, 2] * self.radii).max()))
-        if in_contact.any():
-            tvec = np.stack([-normals[:, 1], normals[:, 0]], axis=1)
-            w = qv[:, 2] - 0.5 * rate
-            slide = np.abs(np.einsum("ij,ij->i", tvec, du) - ai * w[i] - aj * w[j])
-            v_max = max(v_max, float(slide[in_contact].max()))
-        v_max = max(v_max, abs(rate))
+                    float(np.abs(qv[:, 2] * self.radii).max()), slide, abs(rate))
         dt = cfg.max_displacement / v_max if v_max > 0 else cfg.max_displacement
         dt = min(dt, self.dt_stability)
-        if rate > 0 and rate * dt > max_strain_step:
-            dt = max_strain_step / rate
         data = StepData(i, j, b, gaps, normals, in_contact, cstate, fn_spring, fn_spring + fn_dash, ft, fr, lub,
                         rate, dt, q, stress_h, stress_c, stress_r, residual, (q_h, q_c, q_r), keys, stretch)
         if advance:
@@ -248,9 +228,10 @@ class Engine:
                                 data.branch, dt, stretch)
         new_strain = state.strain + rate * dt
         _kernels.advance_positions(state.positions, data.q, rate, dt, self.lx, self.ly, self.tilt(new_strain))
-        frictional = data.in_contact & ((data.state == 1) | (data.state == 2))
-        state.contact_keys = keys[frictional]
-        state.contact_stretch = stretch[frictional]
+        frictional = np.flatnonzero(data.in_contact & ((data.state == 1) | (data.state == 2)))
+        order = np.argsort(keys[frictional])
+        state.contact_keys = keys[frictional][order]
+        state.contact_stretch = stretch[frictional][order]
         state.strain = new_strain
         state.time += dt
         state.step += 1

@@ -52,14 +52,17 @@ class NeighbourSearch:
         t = tilt - np.floor(tilt / self.lx + 0.5) * self.lx
         return np.array([[self.lx, t], [0.0, self.ly]])
 
-    def pairs(self, positions: np.ndarray, tilt: float):
-        """Pairs ``(i, j, branch)``, ``i < j`` sorted by ``(i, j)``,
+    def pairs(self, positions: np.ndarray, tilt: float, sort: bool = True):
+        """Pairs ``(i, j, branch)``, ``i < j`` (sorted by ``(i, j)`` when
+        ``sort``; otherwise in the deterministic cell-list order),
         ``branch = minimum image r_j - r_i`` under the current tilt."""
         cell = self.cell(tilt)
         area = self.lx * self.ly
         spacing = np.array([area / np.hypot(cell[0, 1], self.ly), self.lx])
         n_cells = np.maximum(np.floor(spacing / self.cutoff), 1).astype(np.int64)
-        frac = np.linalg.solve(cell, positions.T).T
+        frac = np.empty_like(positions)
+        frac[:, 1] = positions[:, 1] / self.ly
+        frac[:, 0] = (positions[:, 0] - cell[0, 1] * frac[:, 1]) / self.lx
         frac -= np.floor(frac)
         while True:
             i, j, b, count = _core_kernels.neighbour_pairs(positions, self.radii, frac, cell, self.periodic,
@@ -70,5 +73,7 @@ class NeighbourSearch:
         i = i[:count]
         j = j[:count]
         b = b[:count]
+        if not sort:
+            return i, j, b
         order = np.lexsort((j, i))
         return i[order], j[order], b[order]
