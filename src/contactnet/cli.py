@@ -283,7 +283,8 @@ class _Progress:
                 from tqdm import tqdm
             except ImportError:  # pragma: no cover - optional
                 return
-            self.bar = tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, dynamic_ncols=True, leave=False)
+            self.bar = tqdm(total=total, unit=unit, desc=desc, file=sys.stderr, dynamic_ncols=True, leave=False,
+                             disable=None)  # None: only on a terminal
 
     def update(self, n=1):
         if self.bar is not None:

@@ -243,25 +243,43 @@ def iter_frames(spec: InputSpec, selection: FrameSelection | None = None):
         yield from _iter_store(spec, selection)
         return
     if spec.kind == "lammps":
-        from ..io import read_lammps_dump
+        from ..io import read_lammps, read_lammps_dump
 
+        # the readers step over unselected frames without parsing them
         if spec.contacts is not None:
-            from ..io import lammps
+            from ..io.lammps import parse_column_map
 
-            columns = lammps.parse_column_map(spec.columns) if isinstance(spec.columns, str) else spec.columns
-            it = lammps.read_lammps(spec.path, spec.contacts, columns=columns, mu=spec.mu)
+            columns = parse_column_map(spec.columns) if isinstance(spec.columns, str) else spec.columns
+            it = read_lammps(spec.path, spec.contacts, columns=columns, mu=spec.mu, strict=spec.strict,
+                             frames=selection.as_slice())
         else:
-            # the reader steps over unselected frames without parsing them
-            for k, snap in zip(frames, read_lammps_dump(spec.path, strict=spec.strict,
-                                                         frames=selection.as_slice())):
-                yield k, snap, {}
-            return
-    else:
-        from ..io import read_lfdem
+            it = read_lammps_dump(spec.path, strict=spec.strict, frames=selection.as_slice())
+        for k, snap in zip(frames, it):
+            yield k, snap, {}
+        return
+    yield from _iter_lfdem(spec, selection)
 
-        it = read_lfdem(spec.path, spec.contacts)
-    for k, snap in zip(frames, _select(it, selection)):
-        yield k, snap, {}
+
+def _iter_lfdem(spec: InputSpec, selection: FrameSelection):
+    from ..io import read_lfdem, read_lfdem_data
+
+    par = Path(spec.path)
+    data_path = par.with_name("data_" + par.name[len("par_"):]) if par.name.startswith("par_") else None
+    series = None
+    if data_path is not None and data_path.exists():
+        raw = read_lfdem_data(data_path)
+        if "cumulated shear strain" in raw and "viscosity" in raw:
+            series = {"strain": raw["cumulated shear strain"], "eta_r": raw["viscosity"]}
+    frames = itertools.count(selection.start, selection.step)
+    blocks = read_lfdem(spec.path, spec.contacts, headers=True)
+    for k, (snap, header) in zip(frames, _select(blocks, selection)):
+        scalars = {}
+        if header.get("shear_rate") is not None:
+            scalars["rate"] = float(header["shear_rate"])
+        if header.get("target_stress") is not None:
+            scalars["stress"] = float(header["target_stress"])
+        scalars.update(_matching_row(series, snap))
+        yield k, snap, scalars
 
 
 #: Store table whose rows give per-frame scalars (rate, eta_r, ...), matched to frames by strain.

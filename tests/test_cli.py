@@ -1,0 +1,150 @@
+"""The contactnet command: the acceptance form of analyze, errors, info, plot, report, --help."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from contactnet.cli import build_parser, main
+
+DATA = Path(__file__).parent / "data" / "lammps"
+ATOMS = str(DATA / "shear2d.atoms.dump")
+PAIRS = str(DATA / "shear2d.contacts.dump")
+MAP = "i=c_prop[1],j=c_prop[2],normal_force=c_pl[2],tangential_force=c_pl[6]:c_pl[8],branch=c_pl[10]:c_pl[12]"
+
+
+def _script():
+    exe = Path(sys.executable).with_name("contactnet")
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "contactnet.cli"]
+
+
+@pytest.fixture(scope="module")
+def analyzed(tmp_path_factory):
+    """The acceptance form of analyze, run once in-process: (OUT.h5, CSV, printed text)."""
+    import contextlib
+    import io
+
+    d = tmp_path_factory.mktemp("analyze")
+    out, csv = d / "out.h5", d / "out.csv"
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        code = main(["analyze", ATOMS, "--contacts", PAIRS, "--columns", MAP, "--mu", "1", "-o", str(out),
+                     "--csv", str(csv), "--workers", "1"])
+    assert code == 0
+    return out, csv, buf.getvalue()
+
+
+def test_analyze_lammps_acceptance_form(analyzed):
+    out, csv, printed = analyzed
+    for label in ("f_rig", "var(m_rig)", "<Z>", "<Z^2>", "s (Molloy-Reed", "p (largest", "<A>"):
+        assert label in printed
+    with h5py.File(out, "r") as f:
+        g = f["analysis"]
+        assert g["timestep"][...].tolist() == [26000, 27000, 28000]
+        for name in ("m_rig", "z_mean", "z2_mean", "z_net", "molloy_reed_s", "largest_fraction", "anisotropy",
+                     "sigma_xy", "n_clusters"):
+            assert g[name].ndim == 1 and g[name].shape == (3,), name
+        assert np.all((g["m_rig"][...] >= 0) & (g["m_rig"][...] <= 1))
+        assert "f_rig" in f["analysis_summary"].attrs
+    assert len(csv.read_text().splitlines()) == 4
+
+
+def test_analyze_matches_the_python_api(tmp_path):
+    from contactnet.io import read_lammps
+    from contactnet.io.lammps import parse_column_map
+    from contactnet.rigidity import rigid_clusters
+
+    out = tmp_path / "out.h5"
+    assert main(["-q", "analyze", ATOMS, "--contacts", PAIRS, "--columns", MAP, "--mu", "1", "-o", str(out),
+                 "--frames", "1:", "--analyses", "rigidity"]) == 0
+    snaps = list(read_lammps(ATOMS, PAIRS, columns=parse_column_map(MAP), mu=1.0))[1:]
+    with h5py.File(out, "r") as f:
+        assert f["analysis/frame"][...].tolist() == [1, 2]
+        assert f["analysis/m_rig"][...].tolist() == [rigid_clusters(s, mu=1.0).m_rig for s in snaps]
+        assert "z_mean" not in f["analysis"]
+
+
+def test_console_script_with_two_workers_and_errors(tmp_path, analyzed):
+    out = tmp_path / "out.h5"
+    env = dict(os.environ, PYTHONWARNINGS="ignore")
+    run = subprocess.run(_script() + ["analyze", ATOMS, "--contacts", PAIRS, "--columns", MAP, "--mu", "1", "-o",
+                                      str(out), "--workers", "2", "--quiet"], capture_output=True, text=True,
+                         env=env, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == ""
+    with h5py.File(out) as a, h5py.File(analyzed[0]) as b:
+        assert sorted(a["analysis"]) == sorted(b["analysis"])
+        for k in a["analysis"]:
+            np.testing.assert_array_equal(a["analysis"][k][...], b["analysis"][k][...], err_msg=k)
+    # a bad column map: one line on stderr, exit 1, no traceback
+    bad = subprocess.run(_script() + ["analyze", ATOMS, "--contacts", PAIRS, "--columns", "i=nope", "-o",
+                                      str(tmp_path / "x.h5")], capture_output=True, text=True, env=env, timeout=300)
+    assert bad.returncode == 1
+    assert bad.stderr.startswith("contactnet: error:") and "Traceback" not in bad.stderr
+    assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_errors_are_one_line_and_debug_raises(tmp_path, capsys):
+    assert main(["analyze", str(tmp_path / "missing.dump"), "-o", str(tmp_path / "o.h5")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("contactnet: error:") and "missing.dump" in err and len(err.strip().splitlines()) == 1
+    from contactnet.errors import ConfigError
+
+    with pytest.raises(ConfigError):
+        main(["analyze", str(tmp_path / "missing.dump"), "--debug"])
+    truncated = tmp_path / "cut.dump"
+    truncated.write_text(Path(ATOMS).read_text()[:-2000].replace("ITEM: NUMBER OF ATOMS\n200", "ITEM: NUMBER OF ATOMS\nx", 1))
+    assert main(["analyze", str(truncated), "-o", str(tmp_path / "o.h5"), "--analyses", "fabric"]) == 1
+    err = capsys.readouterr().err
+    assert "cut.dump" in err and "line" in err
+
+
+def test_usage_error_exit_code():
+    with pytest.raises(SystemExit) as exc:
+        main(["analyze"])
+    assert exc.value.code == 2
+
+
+@pytest.mark.parametrize("command", ["analyze", "simulate", "sweep", "plot", "report", "convert", "info"])
+def test_every_command_has_help_with_examples(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    assert "examples:" in text and f"contactnet {command}" in text
+
+
+def test_parser_lists():
+    p = build_parser()
+    args = p.parse_args(["sweep", "--phi", "0.70:0.74:0.02", "--stress", "log:1:100:3"])
+    assert args.phi == [0.70, 0.72, 0.74]
+    assert args.stress == pytest.approx([1.0, 10.0, 100.0])
+    with pytest.raises(SystemExit):
+        p.parse_args(["sweep", "--phi", "a,b", "--stress", "1"])
+
+
+def test_info_plot_report(tmp_path, capsys, analyzed):
+    out = analyzed[0]
+    assert main(["info", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "table 'analysis/': 3 rows" in text and "m_rig" in text
+    assert main(["info", ATOMS]) == 0
+    text = capsys.readouterr().out
+    assert "LAMMPS dump" in text and "particles: 200 (2D)" in text
+    png = tmp_path / "mrig.png"
+    assert main(["-q", "plot", "mrig", str(out), "-o", str(png), "--dpi", "40"]) == 0
+    assert png.stat().st_size > 1000
+    snap_png = tmp_path / "snap.png"
+    assert main(["-q", "plot", "snapshot", ATOMS, "--contacts", PAIRS, "--columns", MAP, "--mu", "1",
+                 "-o", str(snap_png), "--dpi", "40"]) == 0
+    assert snap_png.stat().st_size > 1000
+    html = tmp_path / "report.html"
+    assert main(["report", str(out), "-o", str(html)]) == 0
+    page = html.read_text()
+    assert page.count("data:image/png;base64,") >= 2 and "f_rig" in page
