@@ -543,3 +543,77 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
             label_out[c] = _cfind(cparent, label_out[c])
     for x in range(n):
         free_out[x] = free[x]
+
+
+# ----------------------------------------------------------------------
+# bookkeeping helpers (linear time, no sorting of the copies)
+
+
+@njit
+def incidence_csr(n, ci, cj, indptr, copies):
+    """CSR of the copies touching each node by counting sort: ``copies[indptr[p]:indptr[p+1]]``."""
+    indptr[:] = 0
+    for c in range(ci.shape[0]):
+        indptr[ci[c] + 1] += 1
+        indptr[cj[c] + 1] += 1
+    for p in range(n):
+        indptr[p + 1] += indptr[p]
+    fill = indptr[:n].copy()
+    for c in range(ci.shape[0]):
+        copies[fill[ci[c]]] = c
+        fill[ci[c]] += 1
+        copies[fill[cj[c]]] = c
+        fill[cj[c]] += 1
+
+
+@njit
+def label_first_keys(labels, i, j, n_nodes, first):
+    """Smallest edge key ``min(i,j) * n_nodes + max(i,j)`` of every label (``first`` preset to a large value)."""
+    for e in range(labels.shape[0]):
+        lab = labels[e]
+        if lab < 0:
+            continue
+        a = i[e]
+        b = j[e]
+        if a > b:
+            a, b = b, a
+        key = a * n_nodes + b
+        if key < first[lab]:
+            first[lab] = key
+
+
+@njit
+def node_labels_csr(n, i, j, labels, indptr, out, stamp):
+    """Distinct labels of the edges at each node as CSR; returns the number written.
+
+    ``indptr`` (n + 1,) and ``out`` (2E,) are outputs; ``stamp`` (n_labels,)
+    scratch set to -1.  Labels of a node appear in increasing order.
+    """
+    deg = np.zeros(n + 1, np.int64)
+    for e in range(labels.shape[0]):
+        if labels[e] >= 0:
+            deg[i[e] + 1] += 1
+            deg[j[e] + 1] += 1
+    for p in range(n):
+        deg[p + 1] += deg[p]
+    tmp = np.empty(deg[n], np.int64)
+    fill = deg[:n].copy()
+    for e in range(labels.shape[0]):
+        if labels[e] >= 0:
+            tmp[fill[i[e]]] = labels[e]
+            fill[i[e]] += 1
+            tmp[fill[j[e]]] = labels[e]
+            fill[j[e]] += 1
+    m = 0
+    indptr[0] = 0
+    for p in range(n):
+        start = m
+        for t in range(deg[p], deg[p + 1]):
+            lab = tmp[t]
+            if stamp[lab] != p:
+                stamp[lab] = p
+                out[m] = lab
+                m += 1
+        out[start:m].sort()
+        indptr[p + 1] = m
+    return m

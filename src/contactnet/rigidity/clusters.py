@@ -12,6 +12,7 @@ from ..errors import ValidationError
 from ..network import cluster_wrapping
 from ..snapshot import FRICTIONLESS, LUBRICATED, NON_SLIDING, SLIDING, Snapshot
 from .._validation import check_scalar
+from . import _kernels
 from .pebble import canonical_labels, pebble_game
 
 __all__ = ["rigid_clusters", "RigidityResult", "ClusterMembership", "contact_multiplicity", "MODELS"]
@@ -250,14 +251,12 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
     labels, n_clusters = canonical_labels(raw, contacts.i, contacts.j, n)
 
     in_c = labels >= 0
-    pair_particle = np.concatenate([contacts.i[in_c], contacts.j[in_c]])
-    pair_cluster = np.concatenate([labels[in_c], labels[in_c]])
-    key = np.unique(pair_particle * np.int64(max(n_clusters, 1)) + pair_cluster)
-    member_particle = key // max(n_clusters, 1)
-    member_cluster = key % max(n_clusters, 1)
-    indptr = np.zeros(n + 1, np.int64)
-    np.cumsum(np.bincount(member_particle, minlength=n), out=indptr[1:])
-    membership = ClusterMembership(indptr, member_cluster.astype(np.int64))
+    indptr = np.empty(n + 1, np.int64)
+    member = np.empty(2 * int(in_c.sum()), np.int64)
+    n_member = _kernels.node_labels_csr(n, contacts.i, contacts.j, labels, indptr, member,
+                                        np.full(max(n_clusters, 1), -1, np.int64))
+    member_cluster = member[:n_member]
+    membership = ClusterMembership(indptr, member_cluster)
     cluster_size = np.bincount(member_cluster, minlength=n_clusters).astype(np.int64)
     cluster_contacts = np.bincount(labels[in_c], minlength=n_clusters).astype(np.int64)
     in_rigid = np.diff(indptr) > 0

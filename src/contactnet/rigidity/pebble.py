@@ -103,34 +103,28 @@ class PebbleGameResult:
 
 
 def _incidence(n_nodes: int, ci: np.ndarray, cj: np.ndarray):
-    ends = np.concatenate([ci, cj])
-    copies = np.concatenate([np.arange(len(ci), dtype=np.int64)] * 2)
-    order = np.argsort(ends, kind="stable")
-    indptr = np.zeros(n_nodes + 1, np.int64)
-    np.cumsum(np.bincount(ends, minlength=n_nodes), out=indptr[1:])
-    return indptr, np.ascontiguousarray(copies[order])
+    indptr = np.empty(n_nodes + 1, np.int64)
+    copies = np.empty(2 * len(ci), np.int64)
+    _kernels.incidence_csr(n_nodes, ci, cj, indptr, copies)
+    return indptr, copies
 
 
 def canonical_labels(labels: np.ndarray, i: np.ndarray, j: np.ndarray, n_nodes: int):
     """Renumber edge labels (-1 = none) by each label's smallest edge key ``(min(i, j), max(i, j))``.
 
-    Returns the new labels and the number of distinct labels.
+    Returns the new labels and the number of distinct labels.  O(E + max label).
     """
-    labels = np.asarray(labels, np.int64)
-    out = np.full(len(labels), -1, np.int64)
-    keep = labels >= 0
-    if not keep.any():
-        return out, 0
-    uniq, inv = np.unique(labels[keep], return_inverse=True)
-    lo = np.minimum(i[keep], j[keep])
-    hi = np.maximum(i[keep], j[keep])
-    key = lo * np.int64(max(n_nodes, 1)) + hi
-    first = np.full(len(uniq), np.iinfo(np.int64).max, np.int64)
-    np.minimum.at(first, inv, key)
-    rank = np.empty(len(uniq), np.int64)
-    rank[np.argsort(first, kind="stable")] = np.arange(len(uniq))
-    out[keep] = rank[inv]
-    return out, len(uniq)
+    labels = np.ascontiguousarray(labels, np.int64)
+    if not len(labels) or labels.max() < 0:
+        return np.full(len(labels), -1, np.int64), 0
+    big = np.iinfo(np.int64).max
+    first = np.full(int(labels.max()) + 1, big, np.int64)
+    _kernels.label_first_keys(labels, i, j, np.int64(max(n_nodes, 1)), first)
+    present = np.flatnonzero(first < big)
+    rank = np.full(len(first), -1, np.int64)
+    rank[present[np.argsort(first[present], kind="stable")]] = np.arange(len(present))
+    out = np.where(labels >= 0, rank[np.maximum(labels, 0)], -1)
+    return out, len(present)
 
 
 def pebble_game(n_nodes, i, j, multiplicity=None, k=3, l=3) -> PebbleGameResult:
