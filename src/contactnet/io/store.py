@@ -99,7 +99,7 @@ _LIBVER = ("v110", "v110")
 _INDEX_CHUNK = 256
 _TABLE_CHUNK = 1024
 _LOG_CHUNK = 4096
-_COMPRESSION = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+_COMPRESSION = {"compression": "gzip", "compression_opts": 1, "shuffle": True, "fletcher32": True}
 
 # (name, dtype, per-frame trailing shape builder)
 _SCALAR_FLAGS = {"time": 1, "timestep": 2, "strain": 4}
