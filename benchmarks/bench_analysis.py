@@ -150,19 +150,23 @@ def case_steinhardt(n, repeat):
     return out
 
 
-def case_correlation(n, frames, repeat):
+def case_correlation(n, frames, repeat, method):
     from contactnet import Box
     import contactnet.fabric as fab
 
     rng = np.random.default_rng(2)
-    L = float(np.sqrt(n / 0.8))
+    L = float(np.sqrt(n / 0.8))                  # disks of radius ~0.5 at area fraction ~0.6
     boxes = [Box([L, L], tilt=(0.01 * k * L) % L) for k in range(frames)]
     pos = rng.uniform(0, L, (frames, n, 2))
     values = 1.0 + rng.normal(size=(frames, n))
-    fn = lambda: fab.stress_correlation_from_arrays(pos, values, boxes, n_r=100)    # noqa: E731
-    fab.stress_correlation_from_arrays(pos[:1], values[:1], boxes[:1], n_r=100)
+
+    def fn(k=frames):
+        return fab.stress_correlation_from_arrays(pos[:k], values[:k], boxes[:k], n_r=50, method=method)
+
+    fn(1)
     t, _ = _median_time(fn, repeat)
-    return {"n": n, "frames": frames, "seconds": t, "per_frame": t / frames, "peak_mb": _peak_mb()}
+    return {"n": n, "frames": frames, "method": method, "seconds": t, "per_frame": t / frames,
+            "peak_mb": _peak_mb()}
 
 
 def run_case(args_list):
@@ -179,6 +183,7 @@ def main(argv=None) -> int:
     p.add_argument("--case", choices=["snapshot", "steinhardt", "correlation"])
     p.add_argument("--n", type=int)
     p.add_argument("--frames", type=int, default=20)
+    p.add_argument("--method", default="direct")
     args = p.parse_args(argv)
     if args.case == "snapshot":
         print(json.dumps(case_snapshot(args.n, args.repeat)))
@@ -187,12 +192,12 @@ def main(argv=None) -> int:
         print(json.dumps(case_steinhardt(args.n, args.repeat)))
         return 0
     if args.case == "correlation":
-        print(json.dumps(case_correlation(args.n, args.frames, args.repeat)))
+        print(json.dumps(case_correlation(args.n, args.frames, args.repeat, args.method)))
         return 0
     n_snap = 10**5 if args.quick else 10**6
     n_q = 10**4 if args.quick else 10**5
     n_corr = 2000 if args.quick else 10**4
-    frames = 5 if args.quick else args.frames
+    frames = 3 if args.quick else 5
     rep = str(max(args.repeat, 3))
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"python {platform.python_version()}; medians of {rep} runs after JIT warm-up")
@@ -210,10 +215,13 @@ def main(argv=None) -> int:
             print(f"| {key} | {v if isinstance(v, str) else f'{v:.3f}'} |")
     if "max_abs_diff_vs_freud" in q:
         print(f"max |q6 - q6_freud| = {q['max_abs_diff_vs_freud']:.2e} (freud {q['freud_version']}, float32)")
-    c = run_case(["--case", "correlation", "--n", str(n_corr), "--frames", str(frames), "--repeat", "3"])
-    print(f"\nStress correlation S(r), N = {c['n']}, r_max = L/2, {c['frames']} frames: {c['seconds']:.2f} s "
-          f"({c['per_frame']:.3f} s/frame -> {1000 * c['per_frame'] / 60:.1f} min for 1000 frames; "
-          f"peak RSS {c['peak_mb']:.0f} MB)")
+    print(f"\nStress correlation S(r) (seed 001 eq 3), N = {n_corr}, r_max = L/2, 50 bins")
+    print("| method | frames | seconds | s / frame | 1000 frames | peak RSS |\n| --- | --- | --- | --- | --- | --- |")
+    for method, nf in (("direct", frames), ("fft", 20 * frames)):
+        c = run_case(["--case", "correlation", "--n", str(n_corr), "--frames", str(nf), "--repeat", "3",
+                      "--method", method])
+        print(f"| {method} | {nf} | {c['seconds']:.2f} | {c['per_frame']:.4f} | "
+              f"{1000 * c['per_frame'] / 60:.1f} min | {c['peak_mb']:.0f} MB |")
     return 0
 
 

@@ -119,3 +119,44 @@ def test_velocity_correlation_of_a_wave_and_affine_removal():
         velocity_correlation(snap.replace(velocities=None))
     with pytest.raises(ValidationError, match="component"):
         velocity_correlation(snap, "z")
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 10**6), st.sampled_from([2, 3]), st.integers(-3, 3), st.sampled_from([1, 3]))
+def test_fft_binning_equals_direct_on_grid_nodes(seed, d, tilt_steps, n_theta):
+    # particles on the nodes of the FFT grid (all shifted by a quarter step): the grid rounds nothing
+    rng = np.random.default_rng(seed)
+    G = 16 if d == 2 else 8
+    L = np.full(d, 8.0)
+    h = L[0] / G
+    box = Box(L, tilt=tilt_steps * h)
+    t, n = 3, 50
+    nodes = rng.integers(0, G, (t, n, d)) + 0.25
+    pos = np.einsum("ab,tnb->tna", box.cell, nodes / G)
+    values = rng.uniform(0.5, 1.5, (t, n))
+    r_max = 0.49 * box.plane_spacings().min()
+    kw = dict(r_max=r_max, n_r=7, n_theta=n_theta, r_min=0.3)
+    direct = stress_correlation_from_arrays(pos, values, box, method="direct", **kw)
+    fft = stress_correlation_from_arrays(pos, values, box, method="fft", grid_spacing=h, **kw)
+    np.testing.assert_allclose(fft.pair_counts, direct.pair_counts, atol=1e-8)
+    np.testing.assert_allclose(fft.s_theta, direct.s_theta, atol=1e-9, equal_nan=True)
+    np.testing.assert_allclose(fft.s, direct.s, atol=1e-9)
+    with pytest.raises(ValidationError, match="method"):
+        stress_correlation_from_arrays(pos, values, box, method="bogus")
+    walls = Box(L, periodic=False)
+    with pytest.raises(ValidationError, match="periodic"):
+        stress_correlation_from_arrays(pos, values, walls, method="fft", **kw)
+
+
+def test_fft_close_to_direct_off_grid():
+    rng = np.random.default_rng(8)
+    t, n, L = 4, 800, 30.0
+    box = Box([L, L], tilt=4.0)
+    pos = rng.uniform(0, L, (t, n, 2))
+    # a smooth spatial pattern in the fluctuations: cos(2 pi x / L) times a random amplitude per frame
+    amp = rng.normal(size=t)
+    values = 2.0 + amp[:, None] * np.cos(2 * np.pi * pos[..., 0] / L)
+    kw = dict(r_max=14.0, n_r=7)
+    direct = stress_correlation_from_arrays(pos, values, box, method="direct", **kw)
+    fft = stress_correlation_from_arrays(pos, values, box, method="fft", **kw)
+    np.testing.assert_allclose(fft.s, direct.s, atol=0.02 * np.abs(direct.s).max())

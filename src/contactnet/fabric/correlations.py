@@ -10,7 +10,7 @@ from .._validation import as_float_array, check_scalar
 from ..box import Box
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_cutoff, check_snapshot, pair_grid
+from ._common import check_cutoff, check_snapshot, fractional_wrapped, pair_grid
 from .stress import particle_stresslets
 
 __all__ = ["StressCorrelation", "stress_correlation", "stress_correlation_from_arrays", "particle_stress_values",
@@ -104,8 +104,60 @@ def _as_boxes(boxes, n_frames):
     return boxes
 
 
+def _fft_frame_sums(positions, box, fluct, mean, r_max, n_r, n_theta, spacing, num, den, cnt):
+    """Grid (nearest-grid-point) version of ``_kernels.pair_product_sums`` by FFT autocorrelation.
+
+    Particles are assigned to the nodes of a grid in fractional coordinates
+    (``G_a`` nodes along axis a, about ``spacing`` apart); for each grid lag
+    the sums over ordered pairs follow from ``irfft(|rfft(field)|^2)``, the
+    self terms are removed at lag 0, and each lag is binned by the length and
+    angle of its minimum image.  Pair separations are therefore rounded to
+    the grid: each component is off by less than one grid step.
+    """
+    frac = fractional_wrapped(box, positions)
+    lengths = box.plane_spacings()
+    shape = np.maximum(np.ceil(lengths / spacing), 1).astype(np.int64)
+    idx = np.floor(frac * shape).astype(np.int64) % shape
+    flat = np.ravel_multi_index(tuple(idx.T), tuple(shape))
+    m_total = int(np.prod(shape))
+    sums = []
+    for weights, self_term in ((fluct, np.dot(fluct, fluct)), (mean, np.dot(mean, mean)), (None, len(flat))):
+        field = np.bincount(flat, weights, minlength=m_total).reshape(shape)
+        spec = np.fft.rfftn(field)
+        corr = np.fft.irfftn(spec * np.conj(spec), s=tuple(shape), axes=tuple(range(len(shape)))).ravel()
+        corr[0] -= self_term
+        sums.append(corr)
+    grids = np.meshgrid(*[np.fft.fftfreq(int(g)) * 1.0 for g in shape], indexing="ij")   # lags in [-1/2, 1/2)
+    lag = np.stack([g.ravel() for g in grids], axis=1) @ box.cell.T
+    lag = box.minimum_image(lag)
+    r = np.sqrt(np.einsum("ij,ij->i", lag, lag))
+    keep = r < r_max
+    kr = np.minimum((r[keep] * (n_r / r_max)).astype(np.int64), n_r - 1)
+    if n_theta == 1:
+        kt = np.zeros_like(kr)
+    else:
+        lk = lag[keep]
+        theta = np.arctan2(lk[:, 1], lk[:, 0]) % (2 * np.pi)
+        if lk.shape[1] == 3:
+            # a lag along z has no in-plane direction: the pair's two orders go to 0 and pi, as in the direct loop
+            theta[(lk[:, 0] == 0) & (lk[:, 1] == 0) & (lk[:, 2] < 0)] = np.pi
+        kt = np.minimum((theta * (n_theta / (2 * np.pi))).astype(np.int64), n_theta - 1)
+    b = kr * n_theta + kt
+    size = n_r * n_theta
+    # lag 0 (pairs in one grid cell) has no direction: half at theta = 0, half at pi, as the direct loop
+    # does for coincident particles
+    zero_pi = min(int(n_theta // 2), n_theta - 1)
+    for out, corr in zip((num, den, cnt), sums):
+        w = corr[keep].copy()
+        half = 0.5 * w[0]          # lag 0 is the first kept entry (index 0 of the grid, r = 0)
+        w[0] = half
+        out += np.bincount(b, w, minlength=size).reshape(n_r, n_theta)
+        out[0, zero_pi] += half
+
+
 def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None = None, n_r: int = 50,
-                                   n_theta: int = 1, r_min: float = 0.0) -> StressCorrelation:
+                                   n_theta: int = 1, r_min: float = 0.0, method: str = "auto",
+                                   grid_spacing: float | None = None) -> StressCorrelation:
     """Seed 001 eq 3 from arrays: particle positions and one stress value per particle and frame.
 
     Parameters
@@ -125,6 +177,15 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     r_min : float
         Lower end of the susceptibility integral (``2a``, the contact
         distance).  Default 0.
+    method : {"auto", "direct", "fft"}
+        ``"direct"``: exact pair loop over a cell list.  ``"fft"``: particles
+        binned to a grid and pair sums from FFT autocorrelations, O(T (N + M
+        log M)) for M grid nodes; separations are rounded to the grid
+        (error below one ``grid_spacing`` per component), so bins should be
+        wider than the grid.  Needs a fully periodic box.  ``"auto"``: FFT
+        for N > 3000 in a fully periodic box, else direct.
+    grid_spacing : float, optional
+        FFT grid step; default half the radial bin width ``r_max / n_r``.
 
     Returns
     -------
@@ -134,7 +195,8 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     ------
     ValidationError
         Shape mismatches, fewer than 1 frame or 2 particles, ``r_max`` beyond
-        half a periodic plane spacing of some frame.
+        half a periodic plane spacing of some frame, an unknown method, or
+        ``"fft"`` on a box with walls.
 
     References
     ----------
@@ -143,11 +205,11 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     Notes
     -----
     ``sigma'_i(t) = sigma_i(t) - <sigma_i>`` with ``<sigma_i>`` the mean over
-    frames.  Pairs are counted with a cell list of cells at least ``r_max``
-    wide: with ``r_max = L/2`` this is the all-pairs loop, O(T N^2) — about
-    ``T N^2 / 2 * 2 ns`` (N = 10^4, T = 10^3: a few minutes on one core;
-    see ``benchmarks/bench_analysis.py``).  A smaller ``r_max`` costs
-    O(T N rho r_max^d).
+    frames.  The direct method counts pairs with a cell list of cells at
+    least ``r_max`` wide: with ``r_max = L/2`` this is the all-pairs loop,
+    O(T N^2), ~15 ns per pair on one core (N = 10^4: ~0.7 s per frame).  A
+    smaller ``r_max`` costs O(T N rho r_max^d).  The FFT method costs a few
+    milliseconds per frame at N = 10^4 (see ``benchmarks/bench_analysis.py``).
     """
     values = as_float_array(values, "values", (None, None))
     t, n = values.shape
@@ -168,6 +230,17 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     r_min = check_scalar(r_min, "r_min", nonnegative=True)
     for b in boxes:
         check_cutoff(b, r_max, "r_max")
+    all_periodic = all(bool(b.periodic.all()) for b in boxes)
+    if method == "auto":
+        method = "fft" if (all_periodic and n > 3000) else "direct"
+    if method not in ("direct", "fft"):
+        raise ValidationError(f"method must be 'auto', 'direct' or 'fft' (got {method!r})", name="method")
+    if method == "fft":
+        if not all_periodic:
+            raise ValidationError("method='fft' needs a box periodic along every axis; use method='direct'",
+                                  name="method")
+        spacing = 0.5 * r_max / n_r if grid_spacing is None else check_scalar(grid_spacing, "grid_spacing",
+                                                                              positive=True)
     mean = values.mean(axis=0)
     fluct = values - mean
     num = np.zeros((n_r, n_theta))
@@ -175,12 +248,17 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     cnt = np.zeros((n_r, n_theta))
     for k in range(t):
         box = boxes[k]
-        _kernels.pair_product_sums(*pair_grid(box, positions[k], r_max), np.ascontiguousarray(fluct[k]), mean, r_max,
-                                   n_r, n_theta, num, den, cnt)
+        fk = np.ascontiguousarray(fluct[k])
+        if method == "fft":
+            _fft_frame_sums(positions[k], box, fk, mean, r_max, n_r, n_theta, spacing, num, den, cnt)
+        else:
+            _kernels.pair_product_sums(*pair_grid(box, positions[k], r_max), fk, mean, r_max, n_r, n_theta,
+                                       num, den, cnt)
     r_edges = np.linspace(0.0, r_max, n_r + 1)
+    empty = cnt < 0.5                # FFT sums carry rounding noise around zero
     with np.errstate(divide="ignore", invalid="ignore"):
-        s_theta = np.where(cnt > 0, num / den, np.nan)
-        s = np.where(cnt.sum(1) > 0, num.sum(1) / den.sum(1), np.nan)
+        s_theta = np.where(empty, np.nan, num / den)
+        s = np.where(cnt.sum(1) < 0.5, np.nan, num.sum(1) / den.sum(1))
     centres = 0.5 * (r_edges[1:] + r_edges[:-1])
     if d == 2:
         shell = np.pi * (r_edges[1:] ** 2 - r_edges[:-1] ** 2)
@@ -192,7 +270,8 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
 
 
 def stress_correlation(snapshots, component: str = "xy", kind: str = "total", r_max: float | None = None,
-                       n_r: int = 50, n_theta: int = 1, r_min: float | None = None) -> StressCorrelation:
+                       n_r: int = 50, n_theta: int = 1, r_min: float | None = None, method: str = "auto",
+                       grid_spacing: float | None = None) -> StressCorrelation:
     """Spatial correlation ``S(r)`` of particle stress fluctuations over a time series (seed 001 eq 3).
 
     Parameters
@@ -211,6 +290,9 @@ def stress_correlation(snapshots, component: str = "xy", kind: str = "total", r_
     r_min : float, optional
         Start of the susceptibility integral; default ``2a`` with ``a`` the
         mean radius.
+    method, grid_spacing
+        Exact pair loop or FFT grid binning, see
+        :func:`stress_correlation_from_arrays`.
 
     Returns
     -------
@@ -252,7 +334,8 @@ def stress_correlation(snapshots, component: str = "xy", kind: str = "total", r_
     positions = np.stack([f.positions for f in frames])
     if r_min is None:
         r_min = 2.0 * float(frames[0].radii.mean())
-    return stress_correlation_from_arrays(positions, values, [f.box for f in frames], r_max, n_r, n_theta, r_min)
+    return stress_correlation_from_arrays(positions, values, [f.box for f in frames], r_max, n_r, n_theta, r_min,
+                                          method, grid_spacing)
 
 
 @dataclass(frozen=True)
