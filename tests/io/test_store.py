@@ -301,3 +301,86 @@ def test_append_mode_creates_and_reopens(tmp_path):
     store.close()
     with pytest.raises(ValidationError, match="closed"):
         store[0]
+
+
+def _mark_unclosed(path):
+    """Set the superblock's 'open for write' flag, as a killed writer leaves it."""
+    from contactnet.io._store_recovery import lookup3, superblock_info
+
+    with open(path, "r+b") as fh:
+        head = bytearray(fh.read(64))
+        info = superblock_info(bytes(head))
+        size = info["size"]
+        head[11] = 1
+        head[size - 4:size] = lookup3(bytes(head[:size - 4])).to_bytes(4, "little")
+        fh.seek(0)
+        fh.write(head[:size])
+
+
+def test_superblock_checksum_is_hdf5s(tmp_path):
+    from contactnet.io._store_recovery import lookup3
+
+    SnapshotStore(tmp_path / "s.h5", "w").close()
+    head = open(tmp_path / "s.h5", "rb").read(48)
+    assert head[8] == 3                                  # superblock version 3 (libver v110)
+    assert lookup3(head[:44]) == int.from_bytes(head[44:48], "little")
+    assert lookup3(b"") == 0xDEADBEEF and lookup3(b"a" * 12) != lookup3(b"a" * 13)
+
+
+def test_unclosed_file_opens_read_only_and_rebuilds_in_append_mode(tmp_path):
+    rng = np.random.default_rng(7)
+    snaps = [random_snapshot(rng, 40, 2) for _ in range(3)]
+    path = tmp_path / "s.h5"
+    with SnapshotStore(path, "w") as store:
+        for s in snaps:
+            store.append(s)
+        store.metadata["units"] = "a"
+    _mark_unclosed(path)
+    with pytest.raises(OSError):
+        h5py.File(path, "r")                              # plain HDF5 refuses it
+    before = open(path, "rb").read()
+    with SnapshotStore(path) as store:
+        assert store.recovered and len(store) == 3
+        assert_same_snapshot(store[2], snaps[2])
+    assert open(path, "rb").read() == before              # mode "r" never writes
+    with pytest.warns(cn.errors.TruncatedFileWarning, match="3 committed frames"):
+        with SnapshotStore(path, "a") as store:
+            assert store.metadata["units"] == "a"
+            store.append(snaps[0])
+    with SnapshotStore(path) as store:
+        assert not store.recovered and len(store) == 4
+        assert_same_snapshot(store[3], snaps[0])
+
+
+def test_damaged_chunk_is_reported_and_rebuild_keeps_the_prefix(tmp_path):
+    rng = np.random.default_rng(8)
+    snaps = [random_snapshot(rng, 300, 2) for _ in range(4)]
+    path = tmp_path / "s.h5"
+    with SnapshotStore(path, "w", chunk_rows=512) as store:
+        for s in snaps:
+            store.append(s)
+        pos_path = next(f["path"] for f in store._catalog["fields"] if f["name"] == "positions")
+        start = int(store._index["particle_start"][2])
+    with h5py.File(path, "r") as f:
+        info = f[pos_path].id.get_chunk_info_by_coord((start, 0))
+    with open(path, "r+b") as fh:                        # flip bytes inside frame 2's positions chunk
+        fh.seek(info.byte_offset + info.size // 2)
+        fh.write(b"\x00\xff\x00\xff")
+    with SnapshotStore(path) as store:
+        assert_same_snapshot(store[1], snaps[1])
+        with pytest.raises(FormatError, match="frame 2 is unreadable"):
+            store[2]
+    _mark_unclosed(path)
+    with pytest.warns(cn.errors.TruncatedFileWarning, match="frame 2 of 4 is unreadable"):
+        SnapshotStore(path, "a").close()
+    with SnapshotStore(path) as store:
+        assert len(store) == 2
+        assert_same_snapshot(store[1], snaps[1])
+
+
+def test_live_writer_is_refused(tmp_path):
+    path = tmp_path / "s.h5"
+    with SnapshotStore(path, "w") as writer:
+        writer.append(random_snapshot(np.random.default_rng(9), 5, 2))
+        with pytest.raises(FormatError, match="open for writing by another process"):
+            SnapshotStore(path)

@@ -144,7 +144,11 @@ def _next_pow2(n: int) -> int:
 
 
 class _Metadata(MutableMapping):
-    """Dict-like view of a store's run metadata; writes go through to the file."""
+    """Dict-like view of a store's run metadata; writes go through to the file.
+
+    Reading returns copies: ``store.metadata["units"]["length"] = "m"`` does
+    not change the file; assign the whole entry instead.
+    """
 
     def __init__(self, store: "SnapshotStore"):
         self._store = store
@@ -383,10 +387,19 @@ class SnapshotStore:
             with new:
                 new._catalog["metadata"] = copy.deepcopy(old._catalog["metadata"])
                 new._dirty = new._catalog_dirty = True
-                for snap in old:
+                lost = None
+                for k in range(len(old)):
+                    try:
+                        snap = old[k]
+                    except FormatError as exc:   # a damaged chunk: keep the readable prefix
+                        lost = (k, exc)
+                        break
                     new.append(snap)
                 for name, spec in old._catalog["tables"].items():
-                    columns = old.table(name)
+                    try:
+                        columns = old.table(name)
+                    except FormatError:
+                        continue
                     if spec.get("appendable"):
                         new._create_table(name, {c: columns[c].dtype for c in columns}, appendable=True)
                         new._write_table_rows(name, columns)
@@ -402,8 +415,13 @@ class SnapshotStore:
                 os.unlink(tmp)
             raise
         self.recovered = True
-        warnings.warn(f"{self.path}: the last writer did not close the store; rebuilt it with its {n} committed "
-                      f"frames", TruncatedFileWarning, stacklevel=4)
+        if lost is not None:
+            warnings.warn(f"{self.path}: the last writer did not close the store and frame {lost[0]} of {n} is "
+                          f"unreadable ({lost[1].detail}); rebuilt it with the {lost[0]} frames before it",
+                          TruncatedFileWarning, stacklevel=4)
+        else:
+            warnings.warn(f"{self.path}: the last writer did not close the store; rebuilt it with its {n} "
+                          f"committed frames", TruncatedFileWarning, stacklevel=4)
 
     def _load(self):
         f = self._file
@@ -511,6 +529,12 @@ class SnapshotStore:
     # reading
     def _read_frame(self, k: int) -> Snapshot:
         self._require_open()
+        try:
+            return self._read_frame_unchecked(k)
+        except OSError as exc:   # HDF5 read error: checksum mismatch, unreadable chunk index, ...
+            raise FormatError(f"frame {k} is unreadable ({exc})", self.path) from None
+
+    def _read_frame_unchecked(self, k: int) -> Snapshot:
         idx = {name: arr[k] for name, arr in self._index.items()}
         n = int(idx["n_particles"])
         nc = int(idx["n_contacts"])
@@ -1054,7 +1078,10 @@ class SnapshotStore:
         if name in self._catalog["tables"]:
             rows = self._table_rows.get(name, 0)
             for col, path in self._catalog["tables"][name]["columns"]:
-                out[col] = self._ds(path)[:rows]
+                try:
+                    out[col] = self._ds(path)[:rows]
+                except OSError as exc:
+                    raise FormatError(f"table {name!r} column {col!r} is unreadable ({exc})", self.path) from None
         pending = self._pending.get(name, [])
         if pending:
             n_old = len(next(iter(out.values()))) if out else 0
