@@ -172,6 +172,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--strain", type=float, default=None, help="strain units to run")
     p.add_argument("-o", "--output", default=None, metavar="STORE.h5", help="HDF5 store (default run.h5)")
     p.add_argument("--resume", action="store_true", help="continue the run in the existing store")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing store")
     _common(p)
     p.set_defaults(func=_cmd_simulate)
 
@@ -290,6 +291,14 @@ class _Progress:
         if self.bar is not None:
             self.bar.update(n)
 
+    def absolute(self, done, total=None, *_):
+        """Set the bar to ``done`` (a simulator's progress callback)."""
+        if self.bar is not None:
+            if total is not None:
+                self.bar.total = float(total)
+            self.bar.n = float(done)
+            self.bar.refresh()
+
     def close(self):
         if self.bar is not None:
             self.bar.close()
@@ -351,10 +360,12 @@ def _cmd_simulate(args):
         "seed")}, strain=args.strain, output=args.output)
     bar = _Progress(args.quiet, total=run.strain, unit="strain", desc="simulate")
     try:
-        path = run_simulation(run, resume=args.resume, progress=bar.update)
+        result = run_simulation(run, resume=args.resume, overwrite=args.overwrite, progress=bar.absolute)
     finally:
         bar.close()
-    _say(args, f"store: {path}")
+    _say(args, f"{result.status} at strain {result.strain:.4g} after {result.steps} steps "
+               f"({result.wall_time:.1f} s); {result.n_frames} frame(s)",
+         *(f"event: {kind} at strain {s:.4g}" for kind, s, _ in result.events), f"store: {run.output}")
     return 0
 
 
@@ -363,7 +374,7 @@ def _cmd_sweep(args):
     from .workflows.sweep import run_sweep
 
     base = load_run_config(args.config, {"n_particles": args.n_particles, "mu": args.mu, "seed": args.seed},
-                           strain=args.strain, output=None)
+                           strain=args.strain, complete=False)
     bar = _Progress(args.quiet, total=len(args.phi) * len(args.stress), unit="run", desc="sweep")
     try:
         result = run_sweep(args.phi, args.stress, args.outdir, base=base, transient=args.transient,
@@ -371,7 +382,7 @@ def _cmd_sweep(args):
     finally:
         bar.close()
     _say(args, f"{result.n_runs} run(s): {result.n_skipped} already done, {result.n_run} run now",
-         f"flow curve: {result.csv_path}", f"            {result.h5_path}")
+         f"flow curve: {result.csv_path}", f"            {result.h5_path} (group flow_curve/)")
     return 0
 
 

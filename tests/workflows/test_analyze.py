@@ -123,3 +123,10 @@ def test_rows_of_a_series():
     cols = rows_to_columns(rows)
     assert cols["frame"].dtype == np.int64 and cols["z_mean"].shape == (2,)
     assert cols["z_mean"][0] < cols["z_mean"][1]
+
+
+def test_source_scalars_never_overwrite_computed_columns():
+    row = analyze_snapshot(_chain(), NO_RIGIDITY, {"pressure": 99.0, "n_contacts": 7, "rate": 2.0, "strain": 3.0})
+    assert row["pressure"] == pytest.approx(0.05) and row["pressure_source"] == 99.0
+    assert row["n_contacts"] == 4 and row["n_contacts_source"] == 7
+    assert row["rate"] == 2.0 and row["strain"] == 0.5 and "strain_source" not in row

@@ -264,8 +264,10 @@ def analyze_snapshot(snapshot: Snapshot, options: AnalysisOptions | None = None,
         Defaults: every analysis, mu from the contact states.
     frame_scalars : dict of str to float, optional
         The source's own per-frame scalars (a store's ``rate``, ``eta_r``,
-        ...); copied into the row, after the analyses so that the source's
-        ``eta_r`` wins over a derived one.
+        ...); copied into the row.  The source's ``eta_r`` wins over a
+        derived one; a source scalar named like a computed column (e.g. a
+        simulator's ``pressure`` or ``n_contacts``) is kept as
+        ``<name>_source``.
 
     Returns
     -------
@@ -315,7 +317,8 @@ def analyze_snapshot(snapshot: Snapshot, options: AnalysisOptions | None = None,
     for key, value in scalars.items():
         if key in ("time", "strain") and key in row:
             continue
-        row[key] = value
+        # a source scalar never overwrites a quantity computed from the frame: it gets a suffix
+        row[f"{key}_source" if key in row else key] = value
     return row
 
 

@@ -15,7 +15,8 @@ from ..errors import ConfigError, FormatError
 from .sources import detect_kind, read_frame
 from .table import read_table
 
-__all__ = ["FIGURE_KINDS", "figure_from_file", "report_from_file", "snapshot_figure", "jamming_onsets"]
+__all__ = ["FIGURE_KINDS", "figure_from_file", "report_from_file", "snapshot_figure", "jamming_onsets",
+           "fit_flow_curve"]
 
 FIGURE_KINDS = ("snapshot", "rose", "mrig", "timeseries", "flow", "correlation")
 
@@ -28,7 +29,11 @@ def jamming_onsets(x, rate) -> list:
     from ..rheology import jamming_events
 
     x = np.asarray(x, dtype=float)
-    return [float(x[k]) for k in jamming_events(np.asarray(rate, dtype=float)).start]
+    rate = np.asarray(rate, dtype=float)
+    ok = np.isfinite(rate) & np.isfinite(x)
+    if ok.sum() < 1:
+        return []
+    return [float(x[ok][k]) for k in jamming_events(rate[ok]).start_index]
 
 
 def snapshot_figure(snapshot, mu=None, **kwargs):
@@ -54,19 +59,39 @@ def _series_figure(columns, dpi):
 
 def _flow_figure(path, dpi):
     from ..plotting import plot_flow_curves
-    from ..rheology import fit_wyart_cates
 
     cols, _ = read_table(path, FLOW_CURVE_GROUP)
-    phi, sigma, eta = cols["phi"], cols["stress"], cols["eta_r"]
-    model = None
+    fit = fit_flow_curve(cols)
+    model = None if fit is None else (lambda p, s: fit.model.viscosity(p, s))
+    return plot_flow_curves(cols["phi"], cols["stress"], cols["eta_r"], model=model, dpi=dpi)
+
+
+def fit_flow_curve(columns):
+    """The Wyart–Cates fit of a sweep's flow curve, or None when the grid cannot constrain it.
+
+    The lowest and highest stresses of the grid are taken as the frictionless
+    and frictional branches (``contactnet.rheology.fit_wyart_cates``, the
+    Singh et al. procedure), with the measured frictional-contact fraction
+    fixing f(sigma) when the table has it.  Jammed points are left out.
+    """
+    from ..errors import ContactnetError
+    from ..rheology import fit_wyart_cates
+
+    phi, sigma, eta = (np.asarray(columns[k], dtype=float) for k in ("phi", "stress", "eta_r"))
     good = np.isfinite(eta) & (eta > 0)
-    if good.sum() >= 4 and len(np.unique(phi[good])) >= 2:
-        try:
-            fit = fit_wyart_cates(phi[good], sigma[good], eta[good])
-            model = lambda p, s: fit.model.viscosity(p, s)  # noqa: E731
-        except Exception:  # a fit that does not converge leaves the data plot
-            model = None
-    return plot_flow_curves(phi, sigma, eta, model=model, dpi=dpi)
+    if "jammed" in columns:
+        good &= np.asarray(columns["jammed"]) == 0
+    if good.sum() < 6 or len(np.unique(sigma[good])) < 2:
+        return None
+    frac = None
+    if "frictional_fraction" in columns:
+        f = np.asarray(columns["frictional_fraction"], dtype=float)[good]
+        frac = f if np.all(np.isfinite(f)) else None
+    try:
+        return fit_wyart_cates(phi[good], sigma[good], eta[good], low_stress_max=float(sigma[good].min()),
+                               high_stress_min=float(sigma[good].max()), frictional_fraction=frac)
+    except ContactnetError:
+        return None
 
 
 def _correlation_figure(path, dpi, frames=None):
