@@ -205,3 +205,36 @@ def test_truncated_last_block_is_an_error(tmp_path):
     path.write_text("".join(lines[:-1]))                   # a whole row missing
     with pytest.raises(FormatError, match="5 particles; the file header says np 6"):
         list(read_lfdem(path))
+
+
+def test_three_dimensional_run_maps_xyz_to_x_z_minus_y(tmp_path):
+    head = ("# LF_DEM version v2.3.4\n# np 3\n# VF 0.3\n# Lx 10\n# Ly 8\n# Lz 6\n# flow_type simple_shear\n"
+            "# data in h units.\n")
+    par = tmp_path / "par.dat"
+    par.write_text(head + "#1: particle index\n#2: radius\n#3-5: position (x, y, z)\n#6-8: velocity (x, y, z)\n"
+                   "#9-11: angular velocity (x, y, z)\n\n"
+                   "# cumulated strain : 0.5\n# shear disp : 3\n# shear rate : 1\n"
+                   "0 1 0 3.5 2.5 0.1 0.2 0.3 1 2 3 \n"
+                   "1 1 0 -2.6 2.5 0 0 0 0 0 0 \n"
+                   "2 1 -1.8 3.5 -1.9 0 0 0 0 0 0 \n")
+    inter = tmp_path / "int.dat"
+    inter.write_text(head + "#1: particle 1 label\n#2: particle 2 label\n"
+                     "#3: contact state (0 = no contact, 1 = frictionless contact, 2 = non-sliding frictional, "
+                     "3 = sliding frictional)\n#4-6: normal vector, oriented from particle 1 to particle 2\n"
+                     "#7: dimensionless gap = s-2, s = 2r/(a1+a2)\n#8: norm of the normal part of the contact force\n"
+                     "#9-11: tangential part of the contact force\n\n"
+                     "# cumulated strain : 0.5\n# shear disp : 3\n# shear rate : 1\n"
+                     "0 1 2 0 1 0 -0.1 1 0.1 0 0.2 \n"       # across the periodic y (vorticity) boundary
+                     "0 2 3 0.6 0 0.8 0 2 0 0.3 0 \n")       # across the sheared z boundary
+    (s,) = list(read_lfdem(par, inter))
+    assert s.dim == 3
+    np.testing.assert_array_equal(s.box.lengths, [10, 6, 8])            # (Lx, Lz, Ly)
+    assert s.box.tilt == 3.0
+    np.testing.assert_array_equal(s.positions[0], [0, 2.5, -3.5])
+    np.testing.assert_array_equal(s.velocities[0], [0.1, 0.3, -0.2])
+    np.testing.assert_array_equal(s.angular_velocities[0], [1, 3, -2])
+    c = s.contacts
+    np.testing.assert_array_equal(c.state, [2, 1])
+    np.testing.assert_allclose(c.branch, [[0, 0, -1.9], [1.2, 1.6, 0]], atol=1e-12)
+    np.testing.assert_allclose(c.branch, s.box.minimum_image(s.positions[c.j] - s.positions[c.i]), atol=1e-12)
+    np.testing.assert_array_equal(c.tangential_force, [[0.1, 0.2, 0.0], [0.0, 0.0, -0.3]])
