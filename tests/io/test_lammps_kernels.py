@@ -34,9 +34,7 @@ def test_parse_float_exact_or_flagged(x, fmt):
     assert flag in (0, 1)
     if flag == 0:
         assert _bits(value) == _bits(float(text))      # the fast path is correctly rounded
-    else:
-        assert math.isclose(value, float(text), rel_tol=1e-14) or not math.isfinite(value) \
-            or abs(float(text)) < 1e-300
+    # flag 1: the caller re-parses the token with float() (checked end to end in test_parse_rows_matches_naive)
 
 
 @pytest.mark.parametrize("text", ["%g" % v for v in (0.1, -2.5e-7, 1e22, 123456, 9.99999e-5, 3.14159)]
@@ -87,7 +85,7 @@ def _table_text(rng, n_rows, n_cols, int_cols, fmt, crlf):
 
 @settings(max_examples=25)
 @given(seed=st.integers(0, 2 ** 32 - 1), n_rows=st.integers(0, 60), n_cols=st.integers(1, 9),
-       fmt=st.sampled_from(["%g", "%.15g", "%.17g", "%.16e"]), crlf=st.booleans(),
+       fmt=st.sampled_from(["%g", "%.15g", "%.17g", "%.16e", "%.3f", "%.25g"]), crlf=st.booleans(),
        block=st.sampled_from([7, 64, 1 << 16]))
 def test_parse_rows_matches_naive(tmp_path_factory, seed, n_rows, n_cols, fmt, crlf, block):
     rng = np.random.default_rng(seed)

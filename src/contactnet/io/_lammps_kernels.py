@@ -7,10 +7,13 @@ byte offset where parsing stopped, so that the Python wrapper can raise a
 :class:`contactnet.errors.FormatError` naming the file and line.
 
 Float parsing is exact (correctly rounded, bit-identical to Python's
-``float()``) on Clinger's fast path: at most 18 significant digits whose
-integer value ``m`` satisfies ``m <= 2**53`` and a decimal exponent ``e``
-with ``10**|e|`` exactly representable (``|e| <= 22``, extended for small
-``m``).  LAMMPS's default ``%g`` output and ``%.15g`` always qualify.  Any
+``float()``) on Clinger's fast path: at most 18 digits whose integer value
+``m`` satisfies ``m <= 2**53`` and a decimal exponent ``e`` with ``10**|e|``
+exactly representable (``|e| <= 22``, extended for small ``m``).
+
+The buffer must hold a byte that is not a digit (LAMMPS's newline, or a NUL
+sentinel written by the reader) at ``buf[limit]`` or earlier: digit loops
+scan without bounds tests.  LAMMPS's default ``%g`` output and ``%.15g`` always qualify.  Any
 other token is parsed approximately and its position recorded in ``slow``
 so that the wrapper re-parses it with ``float()``: the result is exact in
 every case.
@@ -76,17 +79,17 @@ def skip_lines(buf, pos, limit, n):
     return k, count
 
 
-@njit
+@njit(inline="always")
 def _is_space(c):
     return c == 32 or c == 9 or c == 13
 
 
-@njit
+@njit(inline="always")
 def _is_end(c):
     return c == 32 or c == 9 or c == 13 or c == 10
 
 
-@njit
+@njit(inline="always")
 def _match_word(buf, pos, limit, word):
     """Case-insensitive match of the ASCII letters ``word`` at ``pos``."""
     n = word.shape[0]
@@ -106,7 +109,7 @@ _INF = np.frombuffer(b"inf", dtype=np.uint8).copy()
 _INFINITY = np.frombuffer(b"infinity", dtype=np.uint8).copy()
 
 
-@njit
+@njit(inline="always")
 def parse_float(buf, pos, limit, pow10, nan_word, inf_word, infinity_word):
     """Parse one decimal float at ``buf[pos]``.
 
@@ -139,65 +142,55 @@ def parse_float(buf, pos, limit, pow10, nan_word, inf_word, infinity_word):
         if pos < limit and not _is_end(buf[pos]):
             return 0.0, start, -1
         return (-np.inf if neg else np.inf), pos, 0
+    # Digit runs end at a non-digit; the buffer always holds a newline or a
+    # NUL sentinel at ``limit``, so the inner loops need no bounds test.
     m = np.int64(0)
-    nd = 0
-    exp10 = 0
-    any_digit = False
-    inexact = False
-    while pos < limit:
-        c = buf[pos]
-        if c < 48 or c > 57:
+    digits_start = pos
+    while True:
+        d = np.int64(buf[pos]) - 48
+        if d < 0 or d > 9:
             break
-        any_digit = True
-        d = c - 48
-        if nd < 18:
-            if m > 0 or d > 0:
-                m = m * 10 + d
-                nd += 1
-        else:
-            exp10 += 1
-            if d != 0:
-                inexact = True
+        m = m * 10 + d
         pos += 1
+    n_int = pos - digits_start
+    n_frac = 0
     if pos < limit and buf[pos] == 46:
         pos += 1
-        while pos < limit:
-            c = buf[pos]
-            if c < 48 or c > 57:
+        frac_start = pos
+        while True:
+            d = np.int64(buf[pos]) - 48
+            if d < 0 or d > 9:
                 break
-            any_digit = True
-            d = c - 48
-            if nd < 18:
-                if m > 0 or d > 0:
-                    m = m * 10 + d
-                    nd += 1
-                exp10 -= 1
-            elif d != 0:
-                inexact = True
+            m = m * 10 + d
             pos += 1
-    if not any_digit:
+        n_frac = pos - frac_start
+    if n_int + n_frac == 0 or pos > limit:
         return 0.0, start, -1
+    exp10 = -n_frac
     if pos < limit and (buf[pos] == 101 or buf[pos] == 69):
         pos += 1
         eneg = False
         if pos < limit and (buf[pos] == 45 or buf[pos] == 43):
             eneg = buf[pos] == 45
             pos += 1
-        e = 0
-        edigits = False
-        while pos < limit:
-            c = buf[pos]
-            if c < 48 or c > 57:
+        e = np.int64(0)
+        e_start = pos
+        while True:
+            d = np.int64(buf[pos]) - 48
+            if d < 0 or d > 9:
                 break
-            edigits = True
             if e < 100000:
-                e = e * 10 + (c - 48)
+                e = e * 10 + d
             pos += 1
-        if not edigits:
+        if pos == e_start or pos > limit:
             return 0.0, start, -1
         exp10 += -e if eneg else e
     if pos < limit and not _is_end(buf[pos]):
         return 0.0, start, -1
+    # more than 18 digits (leading zeros included) may have overflowed m: exact re-parse by the caller
+    inexact = n_int + n_frac > 18
+    if inexact:
+        return 0.0, pos, 1
     if m == 0:
         return (-0.0 if neg else 0.0), pos, 0
     value = 0.0
@@ -219,13 +212,13 @@ def parse_float(buf, pos, limit, pow10, nan_word, inf_word, infinity_word):
                 value = mm * pow10[22]
                 flag = 0
     if flag == 1:
-        value = float(m) * 10.0 ** exp10
+        value = float(m) * 10.0 ** exp10 if -300 < exp10 < 300 else 0.0
     if neg:
         value = -value
     return value, pos, flag
 
 
-@njit
+@njit(inline="always")
 def parse_int(buf, pos, limit):
     """Parse one decimal integer; returns ``(value, new_pos, ok)``."""
     start = pos

@@ -182,9 +182,11 @@ class ByteSource:
         if not n:
             self.eof = True
             self.limit = self.end
+            self.buf[self.end] = 0   # sentinel: the kernels' digit loops stop here
             return self.end > self.pos
         old_end = self.end
         self.end += n
+        self.buf[self.end] = 0
         nl = K.last_newline(self.buf, old_end, self.end)
         if nl >= 0:
             self.limit = nl + 1
