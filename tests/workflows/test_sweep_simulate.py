@@ -1,0 +1,111 @@
+"""Run files, simulate with resume, and a tiny sweep that skips finished points on re-run."""
+
+from __future__ import annotations
+
+import csv
+
+import h5py
+import numpy as np
+import pytest
+
+from contactnet.cli import main
+from contactnet.errors import ConfigError
+from contactnet.workflows.simulate import RunSpec, load_run_config
+from contactnet.workflows.sweep import point_name, steady_state
+
+pytest.importorskip("contactnet.simulators.lfdem2d")
+
+TOML = """
+[simulation]
+n_particles = 24
+phi = 0.72
+stress = 10.0
+mu = 1.0
+seed = 3
+output_interval = 0.01
+
+[run]
+strain = 0.02
+output = "{out}"
+"""
+
+
+def test_load_run_config(tmp_path):
+    path = tmp_path / "run.toml"
+    path.write_text(TOML.format(out=tmp_path / "run.h5"))
+    spec = load_run_config(path)
+    assert spec.simulation["n_particles"] == 24 and spec.strain == 0.02
+    spec = load_run_config(path, {"rate": 1.0, "phi": None}, strain=0.5)
+    assert "stress" not in spec.simulation and spec.simulation["rate"] == 1.0 and spec.simulation["phi"] == 0.72
+    assert spec.strain == 0.5
+    path.write_text("[simulation]\nn_particles = 10\nphi = 0.5\nstress = 1.0\nbogus = 1\n[run]\nstrain = 1\n")
+    with pytest.raises(ConfigError, match="bogus"):
+        load_run_config(path)
+    path.write_text("[simulaton]\n")
+    with pytest.raises(ConfigError, match="unknown table"):
+        load_run_config(path)
+    with pytest.raises(ConfigError, match="strain"):
+        load_run_config(None, {"n_particles": 10, "phi": 0.5, "stress": 1.0})
+
+
+def test_simulate_command_resume_and_overwrite(tmp_path, capsys):
+    out = tmp_path / "run.h5"
+    cfg = tmp_path / "run.toml"
+    cfg.write_text(TOML.format(out=out))
+    assert main(["simulate", "--config", str(cfg)]) == 0
+    assert "completed" in capsys.readouterr().out
+    from contactnet.io import SnapshotStore
+
+    with SnapshotStore(out) as s:
+        n1 = len(s)
+        assert list(s.table("timeseries"))[:3] == ["strain", "time", "step"]
+    assert main(["simulate", "--config", str(cfg)]) == 1                 # exists: needs --resume/--overwrite
+    assert "--resume" in capsys.readouterr().err
+    assert main(["-q", "simulate", "--config", str(cfg), "--resume", "--strain", "0.03"]) == 0
+    with SnapshotStore(out) as s:
+        assert len(s) > n1 and s[len(s) - 1].strain == pytest.approx(0.03)
+
+
+def test_steady_state():
+    series = {"strain": np.array([0.0, 1.0, 2.0, 3.0]), "rate": np.array([1.0, 2.0, -1.0, 4.0]),
+              "eta_r": np.array([100.0, 10.0, 99.0, 20.0]), "n_frictional": np.array([0, 1, 2, 3]),
+              "n_contacts": np.array([0, 2, 4, 4])}
+    s = steady_state(series, 1.0)
+    assert s["n_samples"] == 3 and s["jammed"] == 1
+    assert s["eta_r"] == 15.0                       # the jammed row is left out
+    assert s["rate"] == pytest.approx(5.0 / 3.0)
+    assert s["frictional_fraction"] == pytest.approx((0.5 + 0.5 + 0.75) / 3)
+
+
+def test_sweep_skips_finished_points(tmp_path, capsys):
+    cfg = tmp_path / "base.toml"
+    cfg.write_text("[simulation]\nn_particles = 24\nseed = 3\noutput_interval = 0.01\n[run]\nstrain = 0.02\n")
+    outdir = tmp_path / "sweep"
+    args = ["sweep", "--phi", "0.70,0.74", "--stress", "50", "--config", str(cfg), "--outdir", str(outdir),
+            "--workers", "1", "--transient", "0.01"]
+    assert main(args) == 0
+    assert "2 run(s): 0 already done, 2 run now" in capsys.readouterr().out
+    rows = list(csv.DictReader(open(outdir / "flow_curve.csv")))
+    assert [float(r["phi"]) for r in rows] == [0.70, 0.74]
+    assert all(float(r["eta_r"]) > 1 and r["jammed"] == "0" for r in rows)
+    with h5py.File(outdir / "flow_curve.h5") as f:
+        assert f["flow_curve/phi"].shape == (2,) and f["flow_curve/eta_r"].ndim == 1
+    with h5py.File(outdir / point_name(0.70, 50.0) / "store.h5") as f:
+        assert f["analysis/m_rig"].ndim == 1
+    assert main(args) == 0
+    assert "2 already done, 0 run now" in capsys.readouterr().out
+    assert list(csv.DictReader(open(outdir / "flow_curve.csv"))) == rows
+    # flow-curve figure from the sweep's table
+    png = tmp_path / "flow.png"
+    assert main(["-q", "plot", "flow", str(outdir / "flow_curve.h5"), "-o", str(png), "--dpi", "40"]) == 0
+    assert png.stat().st_size > 1000
+
+
+def test_sweep_rejects_bad_grids(tmp_path):
+    from contactnet.workflows.sweep import run_sweep
+
+    base = RunSpec({"n_particles": 24}, 0.02)
+    with pytest.raises(ConfigError, match="> 0"):
+        run_sweep([0.7], [-1.0], tmp_path, base=base)
+    with pytest.raises(ConfigError, match="stress-controlled"):
+        run_sweep([0.7], [1.0], tmp_path, base=RunSpec({"n_particles": 24, "rate": 1.0}, 0.02))
