@@ -148,3 +148,23 @@ def test_info_plot_report(tmp_path, capsys, analyzed):
     assert main(["report", str(out), "-o", str(html)]) == 0
     page = html.read_text()
     assert page.count("data:image/png;base64,") >= 2 and "f_rig" in page
+
+
+def test_convert_to_vtk(tmp_path):
+    meshio = pytest.importorskip("meshio")
+    from contactnet.io import read_lammps
+    from contactnet.io.lammps import parse_column_map
+    from contactnet.workflows.convert import rigid_cluster_arrays
+
+    pvd = tmp_path / "vtk" / "run.pvd"
+    assert main(["-q", "convert", ATOMS, "--contacts", PAIRS, "--columns", MAP, "--mu", "1", "--frames", "2:",
+                 "-o", str(pvd)]) == 0
+    text = pvd.read_text()
+    assert text.count("<DataSet") >= 1
+    vtus = sorted((tmp_path / "vtk").glob("*particles*.vtu"))
+    assert len(vtus) == 1
+    mesh = meshio.read(vtus[0])
+    snap = list(read_lammps(ATOMS, PAIRS, columns=parse_column_map(MAP), mu=1.0))[2]
+    labels, _ = rigid_cluster_arrays(snap, 1.0)
+    assert mesh.points.shape[0] == 200
+    np.testing.assert_array_equal(mesh.point_data["rigid_cluster"].ravel(), labels)
