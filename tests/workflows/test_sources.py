@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -74,3 +75,20 @@ def test_read_frame(store_path):
     assert snap.strain == 0.0
     with pytest.raises(ConfigError, match="no frame"):
         read_frame(str(store_path), 9)
+
+
+def test_lfdem_inputs_carry_rate_stress_and_eta_r():
+    from pathlib import Path
+
+    from contactnet.workflows import AnalysisOptions, analyze_inputs
+
+    data = Path(__file__).parents[1] / "data" / "lfdem"
+    rate = analyze_inputs(expand_inputs([str(data / "par_rate.dat")]), AnalysisOptions(mu=1.0))
+    # interaction file found beside the particle file; eta_r from data_rate.dat at the frame's strain
+    assert rate.columns["strain"].tolist() == [0.2, 0.35]
+    assert rate.columns["rate"].tolist() == [1.0, 1.0]
+    assert rate.columns["eta_r"][0] == 24.0 and np.isnan(rate.columns["eta_r"][1])
+    assert "m_rig" in rate.columns and "z_mean" in rate.columns
+    stress = analyze_inputs(expand_inputs([str(data / "par_stress.dat")]), AnalysisOptions(analyses=("network",)))
+    assert stress.columns["stress"].tolist() == [5.0, 5.0, 5.0]
+    assert stress.columns["rate"].tolist() == [0.8, 0.9, 0.7]

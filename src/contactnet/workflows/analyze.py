@@ -92,7 +92,8 @@ class AnalysisOptions:
         Subset of :data:`ANALYSES`.
     mu : float, optional
         Friction coefficient: contacts without a state but with forces are
-        classified by the Coulomb criterion (``numpy.inf`` allowed).
+        classified by the Coulomb criterion (``numpy.inf`` allowed).  States
+        the source gives (LF-DEM, a simulator's store) are kept as they are.
     rigidity_model : {"frictional", "central"}
         The (3,3) frictional game or the (2,3) central-force game.
     include_sliding : bool
@@ -170,7 +171,8 @@ def _wrap_columns(prefix, wraps, d):
 def _rigidity_columns(snap: Snapshot, options: AnalysisOptions) -> dict:
     from ..rigidity import rigid_clusters
 
-    r = rigid_clusters(snap, mu=options.mu, model=options.rigidity_model)
+    # states were settled by prepare_snapshot (the source's, or Coulomb with options.mu)
+    r = rigid_clusters(snap, mu=None, model=options.rigidity_model)
     out = {
         "m_rig": float(r.m_rig),
         "n_clusters": int(r.n_clusters),

@@ -14,6 +14,7 @@ at most one frame of one file.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -75,8 +76,14 @@ def plan_tasks(specs, options: AnalysisOptions, selection: FrameSelection | None
             yield AnalysisTask(k, spec, selection.split(s, shares) if shares > 1 else selection, options)
 
 
-def analyze_task(task: AnalysisTask) -> list:
+def analyze_task(task: AnalysisTask, on_frame=None) -> list:
     """Run one task: read its frames one at a time and return their rows.
+
+    Parameters
+    ----------
+    task : AnalysisTask
+    on_frame : callable, optional
+        Called with no argument after each frame (in-process progress bars).
 
     Raises
     ------
@@ -90,6 +97,8 @@ def analyze_task(task: AnalysisTask) -> list:
             row = {"source": task.source, "frame": frame}
             row.update(analyze_snapshot(snapshot, task.options, scalars))
             rows.append(row)
+            if on_frame is not None:
+                on_frame()
     except FormatError:
         raise
     except ContactnetError as exc:
@@ -130,8 +139,13 @@ def analyze_inputs(specs, options: AnalysisOptions | None = None, selection: Fra
     specs = list(specs)
     tasks = plan_tasks(specs, options, selection, n_workers)
     rows = []
-    callback = None if progress is None else (lambda r: progress(len(r)))
-    for result in run_tasks(analyze_task, tasks, executor, on_result=callback):
+    function, callback = analyze_task, None
+    if progress is not None:
+        if executor.kind == "serial":           # frame by frame in this process
+            function = functools.partial(analyze_task, on_frame=lambda: progress(1))
+        else:                                   # task by task from workers
+            callback = lambda r: progress(len(r))  # noqa: E731
+    for result in run_tasks(function, tasks, executor, on_result=callback):
         rows.extend(result)
     rows.sort(key=lambda r: (r["source"], r["frame"]))
     columns = rows_to_columns(rows)
