@@ -23,8 +23,16 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 
 
-class _Formatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
-    pass
+class _Formatter(argparse.RawDescriptionHelpFormatter):
+    """Keeps the description's line breaks; shows a default only when there is a meaningful one."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        default = action.default
+        if ("default" in text or default in (None, False, argparse.SUPPRESS) or action.option_strings == []
+                or isinstance(action, argparse._HelpAction)):
+            return text
+        return f"{text} (default: {default})"
 
 
 def _examples(*lines) -> str:
@@ -98,8 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``contactnet`` command (all subcommands)."""
     top = argparse.ArgumentParser(
         prog="contactnet", formatter_class=_Formatter,
-        description="Rigidity, contact-network, fabric and stress analysis of dense granular and suspension "
-                    "snapshots, with a minimal 2D LF-DEM engine.",
+        description=textwrap.fill("Rigidity, contact-network, fabric and stress analysis of dense granular and "
+                                  "suspension snapshots, with a minimal 2D LF-DEM engine.", 78),
         epilog=_examples("contactnet analyze dump.atoms --contacts dump.pairs --columns MAP --mu 1 -o out.h5",
                          "contactnet simulate --n 200 --phi 0.76 --stress 50 --strain 3 -o run.h5",
                          "contactnet report out.h5", "contactnet info run.h5",
@@ -229,8 +237,8 @@ def build_parser() -> argparse.ArgumentParser:
     # --- report ---------------------------------------------------------------
     p = sub.add_parser(
         "report", formatter_class=_Formatter, help="one-page HTML report of an analysis",
-        description="A self-contained HTML page: the summary, the figures (embedded PNGs) and the columns. "
-                    "When the file is also a store, its last frame is pictured.",
+        description=textwrap.fill("A self-contained HTML page: the summary, the figures (embedded PNGs) and the "
+                                  "columns.  When the file is also a store, its last frame is pictured.", 78),
         epilog=_examples("contactnet report out.h5", "contactnet report run.h5 -o run_report.html"))
     p.add_argument("table", metavar="OUT.h5", help="HDF5 file with an analysis/ table")
     p.add_argument("-o", "--output", default=None, help="HTML file (default OUT.html)")
@@ -242,8 +250,9 @@ def build_parser() -> argparse.ArgumentParser:
     # --- convert --------------------------------------------------------------
     p = sub.add_parser(
         "convert", formatter_class=_Formatter, help="export frames to VTK (ParaView)",
-        description="Write frames as VTU files plus a .pvd time series (particles with radius, species, "
-                    "velocity and rigid-cluster id; contacts as line cells with state and forces).",
+        description=textwrap.fill("Write frames as VTU files plus a .pvd time series (particles with radius, "
+                                  "species, velocity and rigid-cluster id; contacts as line cells with state and "
+                                  "forces).", 78),
         epilog=_examples("contactnet convert run.h5 -o vtk/run.pvd",
                          "contactnet convert dump.atoms --contacts dump.pairs --columns MAP -o vtk/run.pvd"))
     p.add_argument("input")
