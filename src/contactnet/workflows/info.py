@@ -38,6 +38,11 @@ def _describe_snapshot(snap) -> list:
     return lines
 
 
+def _short(value, width=40) -> str:
+    text = str(value)
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
 def _describe_h5(path) -> list:
     h5py = require("h5py", "HDF5 files")
     lines = [f"{path}: HDF5"]
@@ -49,7 +54,9 @@ def _describe_h5(path) -> list:
             lines.append(f"  contactnet snapshot store: {n} frame(s)")
             meta = getattr(store, "metadata", None)
             if meta:
-                lines.append("  metadata: " + ", ".join(f"{k}={v}" for k, v in list(dict(meta).items())[:12]))
+                items = list(dict(meta).items())
+                shown = [f"{k}={_short(v)}" for k, v in items[:12]] + (["..."] if len(items) > 12 else [])
+                lines.append("  metadata: " + ", ".join(shown))
             if n:
                 lines.append("  first frame:")
                 lines.extend("  " + s for s in _describe_snapshot(store[0]))
