@@ -304,10 +304,13 @@ def lower_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, root_out, free_o
     and, when the ends can no longer collect ``l + 1`` pebbles, the reach is
     the new tight set and is contracted at once.  Contraction is exact in the
     lower range: with ``K`` tight, a set ``S`` containing ``K`` is sparse iff
-    ``S / K`` is sparse for a node of capacity ``l`` in place of ``K``.  A final
-    pass over the accepted copies between different nodes completes every
-    component to maximality (the nodes that cannot reach a free pebble, Lee &
-    Streinu's detection), each component detected once.
+    ``S / K`` is sparse for a node of capacity ``l`` in place of ``K``.  The
+    contracted reach can miss nodes that point into it with all their pebbles;
+    a final pass completes every component to maximality, once per contracted
+    node: with the node's ``l`` pebbles pinned on it, its component is the set
+    of nodes that cannot reach a free pebble (Lee & Streinu's detection).
+    Every maximal component contains a contracted node, because the last
+    independent copy inside it triggered a contraction.
     """
     n_copies = ci.shape[0]
     parent = np.arange(n)
@@ -354,21 +357,24 @@ def lower_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, root_out, free_o
                            stack_pos):
                 m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
                 _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
-    # completion: every maximal component, detected from one of its inter-node copies
-    for c in range(n_copies):
-        if not indep[c]:
+    # completion: every maximal component holds a node contracted above (the last independent copy
+    # inside it triggered a contraction), so one detection per contracted node finds them all
+    done = np.zeros(n, np.bool_)
+    for x0 in range(n):
+        x = _find(parent, x0)
+        if x != x0 or size[x] < 2 or done[x]:
             continue
-        a = _find(parent, ci[c])
-        b = _find(parent, cj[c])
-        if a == b:
-            continue
-        if _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node, stack_pos):
-            continue
-        m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
-        m = _complete_component(a, b, m, buf, parent, free, outc, out_edge, ci, cj, tail_i, indep, inc_ptr, inc_copy,
-                                mem_next, stamp, counter, det_stamp, det_state, det_counter, stack_node, stack_pos,
-                                visit)
-        _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
+        while free[x] < l:  # pin the node's l pebbles on it (always possible: every closed set holds l)
+            if not _find_pebble(x, x, x, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter,
+                                stack_node, stack_pos):
+                break
+        buf[0] = x
+        m = _complete_component(x, x, 1, buf, parent, free, outc, out_edge, ci, cj, tail_i, indep, inc_ptr,
+                                inc_copy, mem_next, stamp, counter, det_stamp, det_state, det_counter, stack_node,
+                                stack_pos, visit)
+        if m > 1:
+            x = _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
+        done[x] = True
     for x in range(n):
         r = _find(parent, x)
         root_out[x] = r
