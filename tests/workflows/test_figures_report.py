@@ -60,3 +60,18 @@ def test_a_task_holds_one_frame_at_a_time(store_path, monkeypatch):
     rows = batch.analyze_task(batch.AnalysisTask(0, expand_inputs([str(store_path)])[0], batch.FrameSelection(),
                                                  AnalysisOptions(analyses=("network",))))
     assert len(rows) == 4 and peak[0] <= 2      # the frame being analysed and, briefly, the next one
+
+
+def test_flow_curve_fit_recovers_a_known_model():
+    from contactnet.rheology import WyartCates
+    from contactnet.workflows.figures import fit_flow_curve
+
+    true = WyartCates(0.2205, 0.4850, 0.6470, 0.5815, 1.87)
+    phi, sig = np.meshgrid(np.linspace(0.40, 0.55, 6), [0.01, 1.0, 3.0, 2000.0])
+    cols = {"phi": phi.ravel(), "stress": sig.ravel(), "eta_r": true.viscosity(phi, sig).ravel(),
+            "jammed": np.zeros(phi.size, dtype=np.int64)}
+    fit = fit_flow_curve(cols)
+    assert fit is not None and fit.phi_j0 == pytest.approx(0.647, abs=2e-3)
+    assert fit.phi_jmu == pytest.approx(0.5815, abs=2e-3)
+    # too few points to constrain both branches: no fit, no error
+    assert fit_flow_curve({k: v[:3] for k, v in cols.items()}) is None
