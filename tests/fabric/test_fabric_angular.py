@@ -10,17 +10,23 @@ from contactnet.generators import triangular_lattice
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.integers(0, 10**6), st.sampled_from([2, 3]), st.sampled_from([7, 12, 72]))
-def test_angular_kernel_matches_naive(seed, n_classes, n_bins):
+@given(st.integers(0, 10**6), st.sampled_from([1, 2, 3]), st.sampled_from([7, 12, 72]), st.sampled_from([2, 3]))
+def test_angular_kernel_matches_naive(seed, n_species, n_bins, d):
     rng = np.random.default_rng(seed)
     n = int(rng.integers(1, 60))
-    branch = rng.normal(size=(n, 2))
+    n_particles = 30
+    branch = rng.normal(size=(n, d))
     branch[: n // 4, 1] = 0.0         # exactly along the flow axis (both signs)
-    cls = rng.integers(0, n_classes, n)
-    use = rng.random(n) < 0.8
-    out = np.zeros((n_classes, n_bins))
-    _kernels.angular_histogram(branch, cls, use, n_bins, out)
-    np.testing.assert_array_equal(out, naive.angular_histogram_naive(branch, cls, use, n_bins, n_classes))
+    i = rng.integers(0, n_particles, n)
+    j = rng.integers(0, n_particles, n)
+    codes = rng.integers(0, n_species, n_particles)
+    pairs = [(a, b) for a in range(n_species) for b in range(a, n_species)]
+    cls = np.array([pairs.index(tuple(sorted((codes[p], codes[q])))) for p, q in zip(i, j)], dtype=np.int64)
+    state = rng.integers(0, 4, n)
+    out = np.zeros((len(pairs), n_bins))
+    _kernels.angular_histogram(branch, i, j, codes, n_species, state, True, n_bins, out)
+    want = naive.angular_histogram_naive(branch, cls, state != 0, n_bins, len(pairs))
+    np.testing.assert_array_equal(out, want)
 
 
 def test_species_pairs_and_normalization():

@@ -91,11 +91,16 @@ def test_fabric_kernel_matches_naive(seed, d, weighted):
     n = int(rng.integers(1, 40))
     branch = rng.normal(size=(n, d))
     w = rng.uniform(0.1, 3.0, n) if weighted else np.ones(n)
-    use = rng.random(n) < 0.7
-    use[0] = True
+    state = rng.integers(0, 4, n)
+    state[0] = 2
+    use = state != 0
     out = np.empty((d, d))
-    total = _kernels.fabric_sum(branch, w, use, out)
+    total, count = _kernels.fabric_sum(branch, w, weighted, state, True, out)
+    assert count == use.sum()
     np.testing.assert_allclose(out / total, naive.fabric_naive(branch, w, use), atol=1e-12)
+    total, count = _kernels.fabric_sum(branch, w, weighted, state, False, out)     # state unknown: all touch
+    assert count == n
+    np.testing.assert_allclose(out / total, naive.fabric_naive(branch, w, np.ones(n, bool)), atol=1e-12)
 
 
 def test_eigen_angle_of_rotated_tensor():

@@ -7,21 +7,11 @@ import numpy as np
 from ..errors import ValidationError
 from ..snapshot import Snapshot
 
-TOUCHING_STATES = (1, 2, 3)
-
-
 def check_snapshot(snapshot, what: str) -> Snapshot:
     if not isinstance(snapshot, Snapshot):
         raise ValidationError(f"{what} needs a contactnet.Snapshot (got {type(snapshot).__name__})",
                               name="snapshot")
     return snapshot
-
-
-def touching_mask(contacts) -> np.ndarray:
-    """Contacts in states 1, 2, 3 (touching); every contact when the state is unknown."""
-    if contacts.state is None:
-        return np.ones(len(contacts), dtype=bool)
-    return np.isin(contacts.state, TOUCHING_STATES)
 
 
 def species_labels(snapshot: Snapshot):
@@ -60,14 +50,6 @@ def pair_names(names):
                 name = f"{names[a]}-{names[b]}"
             out.append((a, b, name))
     return out
-
-
-def pair_class(codes_i, codes_j, n_species):
-    """Index of the unordered pair class of each contact (row-major over a <= b)."""
-    lo = np.minimum(codes_i, codes_j)
-    hi = np.maximum(codes_i, codes_j)
-    # index of (lo, hi) in the list of pairs a <= b
-    return (lo * n_species - lo * (lo - 1) // 2 + (hi - lo)).astype(np.int64)
 
 
 def cell_grid(box, cutoff: float):

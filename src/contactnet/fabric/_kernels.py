@@ -27,31 +27,43 @@ TWO_PI = 2.0 * np.pi
 # contact fabric and stress
 # ----------------------------------------------------------------------
 @njit
-def fabric_sum(branch, weight, use, out):
-    """``out = sum_c w_c n_c (x) n_c`` over contacts with ``use[c]``; returns ``sum_c w_c``.
+def _touching(state, has_state, c):
+    """SPEC.md section 1: states 1, 2, 3 touch; 0 is lubricated; unknown state counts as touching."""
+    if not has_state:
+        return True
+    return state[c] != 0
+
+
+@njit
+def fabric_sum(branch, weight, has_weight, state, has_state, out):
+    """``out = sum_c w_c n_c (x) n_c`` over touching contacts; returns ``(sum_c w_c, count)``.
 
     ``n_c = branch[c] / |branch[c]|``; zero-length branches are skipped.
-    ``out`` (d, d) is overwritten.
+    ``w_c = weight[c]`` when ``has_weight`` else 1.  Contacts touch unless
+    ``has_state`` and ``state[c] == 0``.  ``out`` (d, d) is overwritten.
     """
     n, d = branch.shape
     for a in range(d):
         for b in range(d):
             out[a, b] = 0.0
     total = 0.0
+    count = 0
     for c in range(n):
-        if not use[c]:
+        if not _touching(state, has_state, c):
             continue
         r2 = 0.0
         for a in range(d):
             r2 += branch[c, a] * branch[c, a]
         if r2 == 0.0:
             continue
-        w = weight[c] / r2
-        total += weight[c]
+        wc = weight[c] if has_weight else 1.0
+        w = wc / r2
+        total += wc
+        count += 1
         for a in range(d):
             for b in range(d):
                 out[a, b] += w * branch[c, a] * branch[c, b]
-    return total
+    return total, count
 
 
 @njit
@@ -62,6 +74,53 @@ def pair_moment(branch, force, out):
         for a in range(d):
             for b in range(d):
                 out[a, b] += branch[c, a] * force[c, b]
+
+
+@njit
+def contact_moment(branch, normal_force, has_fn, tangential_force, has_ft, out):
+    """``out += sum_c r_c (x) F_c`` with the contact force built on the fly (no (N_c, d) temporary)."""
+    n, d = branch.shape
+    a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+    for c in range(n):
+        # the contact force F = -f_n n_ij + f_t (BY j ON i), as Snapshot.contact_forces, in scalars
+        # (written out here: a helper returning a tuple made this loop 5x slower)
+        bz = branch[c, 2] if d == 3 else 0.0
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        if has_fn:
+            r2 = branch[c, 0] * branch[c, 0] + branch[c, 1] * branch[c, 1] + bz * bz
+            if r2 > 0.0:
+                k = -normal_force[c] / np.sqrt(r2)
+                fx = k * branch[c, 0]
+                fy = k * branch[c, 1]
+                fz = k * bz
+        if has_ft:
+            fx += tangential_force[c, 0]
+            fy += tangential_force[c, 1]
+            if d == 3:
+                fz += tangential_force[c, 2]
+        bx = branch[c, 0]
+        by = branch[c, 1]
+        a00 += bx * fx
+        a01 += bx * fy
+        a02 += bx * fz
+        a10 += by * fx
+        a11 += by * fy
+        a12 += by * fz
+        a20 += bz * fx
+        a21 += bz * fy
+        a22 += bz * fz
+    out[0, 0] += a00
+    out[0, 1] += a01
+    out[1, 0] += a10
+    out[1, 1] += a11
+    if d == 3:
+        out[0, 2] += a02
+        out[1, 2] += a12
+        out[2, 0] += a20
+        out[2, 1] += a21
+        out[2, 2] += a22
 
 
 @njit
@@ -84,18 +143,67 @@ def particle_moments(i, j, branch, force, out):
 
 
 @njit
-def angular_histogram(branch, pair_class, use, n_bins, out):
-    """Histogram of contact directions in the flow-gradient (x, y) plane.
+def contact_particle_moments(i, j, branch, normal_force, has_fn, tangential_force, has_ft, out):
+    """:func:`particle_moments` of the contact force built on the fly."""
+    n, d = branch.shape
+    for c in range(n):
+        # the contact force F = -f_n n_ij + f_t (BY j ON i), as Snapshot.contact_forces, in scalars
+        # (written out here: a helper returning a tuple made this loop 5x slower)
+        bz = branch[c, 2] if d == 3 else 0.0
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        if has_fn:
+            r2 = branch[c, 0] * branch[c, 0] + branch[c, 1] * branch[c, 1] + bz * bz
+            if r2 > 0.0:
+                k = -normal_force[c] / np.sqrt(r2)
+                fx = k * branch[c, 0]
+                fy = k * branch[c, 1]
+                fz = k * bz
+        if has_ft:
+            fx += tangential_force[c, 0]
+            fy += tangential_force[c, 1]
+            if d == 3:
+                fz += tangential_force[c, 2]
+        p = i[c]
+        q = j[c]
+        bx = 0.5 * branch[c, 0]
+        by = 0.5 * branch[c, 1]
+        out[p, 0, 0] += bx * fx
+        out[p, 0, 1] += bx * fy
+        out[p, 1, 0] += by * fx
+        out[p, 1, 1] += by * fy
+        out[q, 0, 0] += bx * fx
+        out[q, 0, 1] += bx * fy
+        out[q, 1, 0] += by * fx
+        out[q, 1, 1] += by * fy
+        if d == 3:
+            bz *= 0.5
+            for r in (p, q):
+                out[r, 0, 2] += bx * fz
+                out[r, 1, 2] += by * fz
+                out[r, 2, 0] += bz * fx
+                out[r, 2, 1] += bz * fy
+                out[r, 2, 2] += bz * fz
+
+
+@njit
+def angular_histogram(branch, i, j, codes, n_species, state, has_state, n_bins, out):
+    """Histogram of contact directions in the flow-gradient (x, y) plane, per species pair.
 
     ``theta = atan2(r_y, r_x)`` in ``[0, 2 pi)``, counter-clockwise from x;
-    each contact is counted at ``theta`` and ``theta + pi`` (both orders of the
-    pair).  ``out[pair_class[c], bin] += 1``; ``out`` (n_classes, n_bins) is
-    accumulated.
+    each touching contact (see :func:`fabric_sum`) is counted at ``theta``
+    and ``theta + pi`` (both orders of the pair), in row ``k`` of the
+    unordered species pair ``(lo, hi) = sorted(codes[i], codes[j])``,
+    ``k = lo S - lo (lo - 1) / 2 + hi - lo``.  Contacts with no in-plane
+    component are skipped.  ``out`` (S (S + 1) / 2, n_bins) is accumulated.
     """
     n = branch.shape[0]
     width = TWO_PI / n_bins
+    half = n_bins // 2
+    even = n_bins % 2 == 0
     for c in range(n):
-        if not use[c]:
+        if not _touching(state, has_state, c):
             continue
         bx = branch[c, 0]
         by = branch[c, 1]
@@ -107,11 +215,22 @@ def angular_histogram(branch, pair_class, use, n_bins, out):
         k = np.int64(theta / width)
         if k >= n_bins:
             k = n_bins - 1
-        k2 = (k + n_bins // 2) % n_bins if n_bins % 2 == 0 else np.int64(((theta + np.pi) % TWO_PI) / width)
-        if k2 >= n_bins:
-            k2 = n_bins - 1
-        out[pair_class[c], k] += 1.0
-        out[pair_class[c], k2] += 1.0
+        if even:
+            k2 = (k + half) % n_bins
+        else:
+            t2 = theta + np.pi
+            if t2 >= TWO_PI:
+                t2 -= TWO_PI
+            k2 = np.int64(t2 / width)
+            if k2 >= n_bins:
+                k2 = n_bins - 1
+        lo = codes[i[c]]
+        hi = codes[j[c]]
+        if lo > hi:
+            lo, hi = hi, lo
+        row = lo * n_species - (lo * (lo - 1)) // 2 + hi - lo
+        out[row, k] += 1.0
+        out[row, k2] += 1.0
 
 
 # ----------------------------------------------------------------------

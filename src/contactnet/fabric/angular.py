@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_snapshot, pair_class, pair_names, species_labels, touching_mask
+from ._common import check_snapshot, pair_names, species_labels
 
 __all__ = ["AngularDistribution", "angular_distribution"]
 
@@ -56,7 +56,7 @@ def angular_distribution(snapshot, n_bins: int = 72, touching_only: bool = True)
     snapshot : Snapshot
         Must carry contacts; directions from :meth:`Snapshot.branch_vectors`.
         In 3D, theta is the azimuth of the contact direction projected on
-        the flow-gradient (x, y) plane.
+        the flow-gradient (x, y) plane (contacts along z are skipped).
     n_bins : int
         Number of bins over ``[0, 2 pi)`` (default 72, 5 degrees).
     touching_only : bool
@@ -99,12 +99,12 @@ def angular_distribution(snapshot, n_bins: int = 72, touching_only: bool = True)
         raise ValidationError(f"n_bins must be >= 2 (got {n_bins})", name="n_bins")
     contacts = snapshot.require_contacts()
     branch = snapshot.branch_vectors()
-    use = touching_mask(contacts) if touching_only else np.ones(len(contacts), dtype=bool)
+    has_state = bool(touching_only and contacts.state is not None)
+    state = contacts.state if has_state else np.empty(0, np.int64)
     codes, names = species_labels(snapshot)
     pairs = pair_names(names)
-    cls = pair_class(codes[contacts.i], codes[contacts.j], len(names))
     out = np.zeros((len(pairs), n_bins))
-    _kernels.angular_histogram(np.ascontiguousarray(branch[:, :2]), cls, use, n_bins, out)
+    _kernels.angular_histogram(branch, contacts.i, contacts.j, codes, len(names), state, has_state, n_bins, out)
     edges = np.linspace(0.0, 2 * np.pi, n_bins + 1)
     centres = 0.5 * (edges[1:] + edges[:-1])
     counts, values, n_c = {}, {}, {}

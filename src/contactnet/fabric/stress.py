@@ -22,19 +22,30 @@ _STRESSLET_ALIASES = {"contact": "contact", "hydrodynamic": "hydrodynamic", "lub
                       "hydro": "hydrodynamic", "repulsive": "repulsive", "repulsion": "repulsive"}
 
 
+_CONTACT = object()        # marker: the contact force, built inside the kernels from f_n and f_t
+
+
 def _pair_force_kinds(snapshot):
-    """(part name, force array (N_c, d)) for each pair-force kind the contacts carry."""
+    """(part name, force array (N_c, d) or the contact marker) for each pair-force kind the contacts carry."""
     c = snapshot.contacts
     if c is None:
         return []
     out = []
     if c.normal_force is not None or c.tangential_force is not None:
-        out.append(("contact", snapshot.contact_forces()))
+        out.append(("contact", _CONTACT))
     for column, part in _PAIR_KINDS:
         arr = getattr(c, column)
         if arr is not None:
             out.append((part, arr))
     return out
+
+
+def _contact_arrays(snapshot):
+    c = snapshot.contacts
+    d = snapshot.dim
+    fn = c.normal_force if c.normal_force is not None else np.empty(0)
+    ft = c.tangential_force if c.tangential_force is not None else np.empty((0, d))
+    return fn, c.normal_force is not None, ft, c.tangential_force is not None
 
 
 def _stresslet_kinds(snapshot, taken):
@@ -140,7 +151,8 @@ def stress_parts(snapshot) -> StressParts:
 
     Notes
     -----
-    O(N_c) per kind.
+    O(N_c) per kind; the contact force is assembled inside the kernel, so
+    no (N_c, d) force array is allocated.
     """
     snapshot = check_snapshot(snapshot, "stress_parts")
     d = snapshot.dim
@@ -151,7 +163,10 @@ def stress_parts(snapshot) -> StressParts:
         branch = snapshot.branch_vectors()
         for part, force in kinds:
             m = parts.get(part, np.zeros((d, d)))
-            _kernels.pair_moment(branch, np.ascontiguousarray(force), m)
+            if force is _CONTACT:
+                _kernels.contact_moment(branch, *_contact_arrays(snapshot), m)
+            else:
+                _kernels.pair_moment(branch, np.ascontiguousarray(force), m)
             parts[part] = m
             sources[part] = "pairs"
     for part, s in _stresslet_kinds(snapshot, set(parts)):
@@ -253,7 +268,10 @@ def particle_stresslets(snapshot, kind: str = "total") -> np.ndarray:
         for part, force in kinds:
             taken.add(part)
             if kind in ("total", part):
-                _kernels.particle_moments(c.i, c.j, branch, np.ascontiguousarray(force), out)
+                if force is _CONTACT:
+                    _kernels.contact_particle_moments(c.i, c.j, branch, *_contact_arrays(snapshot), out)
+                else:
+                    _kernels.particle_moments(c.i, c.j, branch, np.ascontiguousarray(force), out)
                 found = True
     for part, s in _stresslet_kinds(snapshot, taken):
         if kind in ("total", part):

@@ -9,7 +9,10 @@ import numpy as np
 from .._validation import as_float_array
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_snapshot, touching_mask
+from ._common import check_snapshot
+
+_EMPTY = np.empty(0)
+_EMPTY_INT = np.empty(0, np.int64)
 
 __all__ = ["fabric_tensor", "FabricEigen", "fabric_eigen", "anisotropy", "NormalAnisotropies",
            "normal_anisotropies"]
@@ -69,18 +72,14 @@ def fabric_tensor(snapshot, weighted: bool = False, normalization: str = "contac
                               name="normalization")
     contacts = snapshot.require_contacts()
     branch = snapshot.branch_vectors()
-    use = touching_mask(contacts)
     d = snapshot.dim
     out = np.zeros((d, d))
-    if weighted:
-        if contacts.normal_force is None:
-            raise ValidationError("the force-weighted fabric needs contacts.normal_force (normal force magnitudes)",
-                                  name="normal_force")
-        weight = np.ascontiguousarray(contacts.normal_force)
-    else:
-        weight = np.ones(len(contacts))
-    total = _kernels.fabric_sum(branch, weight, use, out)
-    n_used = int(np.count_nonzero(use & (np.einsum("ij,ij->i", branch, branch) > 0)))
+    if weighted and contacts.normal_force is None:
+        raise ValidationError("the force-weighted fabric needs contacts.normal_force (normal force magnitudes)",
+                              name="normal_force")
+    weight = contacts.normal_force if weighted else _EMPTY
+    state = contacts.state if contacts.state is not None else _EMPTY_INT
+    total, n_used = _kernels.fabric_sum(branch, weight, bool(weighted), state, contacts.state is not None, out)
     if n_used == 0:
         return out
     if total == 0.0:
