@@ -177,6 +177,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repulsion", choices=("critical_load", "electrostatic"), default=None)
     p.add_argument("--kn", type=float, default=None, help="normal contact stiffness (LF-DEM units)")
     p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--output-interval", dest="output_interval", type=float, default=None,
+                   help="strain between stored snapshots (simulator default 0.05)")
     p.add_argument("--strain", type=float, default=None, help="strain units to run")
     p.add_argument("-o", "--output", default=None, metavar="STORE.h5", help="HDF5 store (default run.h5)")
     p.add_argument("--resume", action="store_true", help="continue the run in the existing store")
@@ -205,6 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--transient", type=float, default=None,
                    help="strain discarded before averaging (default: half the run)")
     p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--output-interval", dest="output_interval", type=float, default=None,
+                   help="strain between stored snapshots")
     _executor_args(p)
     _common(p)
     p.set_defaults(func=_cmd_sweep)
@@ -366,7 +370,7 @@ def _cmd_simulate(args):
 
     run = load_run_config(args.config, {k: getattr(args, k) for k in (
         "n_particles", "phi", "stress", "rate", "mu", "size_ratio", "small_area_fraction", "repulsion", "kn",
-        "seed")}, strain=args.strain, output=args.output)
+        "seed", "output_interval")}, strain=args.strain, output=args.output)
     bar = _Progress(args.quiet, total=run.strain, unit="strain", desc="simulate")
     try:
         result = run_simulation(run, resume=args.resume, overwrite=args.overwrite, progress=bar.absolute)
@@ -382,7 +386,8 @@ def _cmd_sweep(args):
     from .workflows.simulate import load_run_config
     from .workflows.sweep import run_sweep
 
-    base = load_run_config(args.config, {"n_particles": args.n_particles, "mu": args.mu, "seed": args.seed},
+    base = load_run_config(args.config, {"n_particles": args.n_particles, "mu": args.mu, "seed": args.seed,
+                                         "output_interval": args.output_interval},
                            strain=args.strain, complete=False)
     bar = _Progress(args.quiet, total=len(args.phi) * len(args.stress), unit="run", desc="sweep")
     try:
