@@ -1,0 +1,164 @@
+"""Physical validation of the 2D LF-DEM engine (small N, short strains)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from contactnet.simulators.lfdem2d import Engine, EngineState, InitialState, Simulation, SimulationConfig
+from contactnet.simulators.lfdem2d import _kernels as K
+from contactnet.simulators.lfdem2d.solver import ResistanceSolver
+
+
+def _two_particle_state(cfg, positions, radii, box=40.0):
+    radii = np.asarray(radii, float)
+    return InitialState(np.asarray(positions, float), radii, np.zeros(len(radii), np.int64), box, box,
+                        float(np.sum(np.pi * radii ** 2) / box ** 2), 0.0)
+
+
+@pytest.mark.parametrize("a1, a2", [(1.0, 1.0), (1.0, 1.4)])
+def test_two_particle_squeeze_under_constant_load(a1, a2):
+    """Closing time of a gap under a constant load F: with lubrication
+    a_red^2/(d + delta_abs) and the Stokes drags in series,
+    T = (a1+a2)/(2F) [(h0 - h1) a1 a2/(a1+a2) + 2 a_red^2/(a1+a2) ln((h0+delta)/(h1+delta))]."""
+    delta = 1e-3
+    load = 1.0
+    radii = np.array([a1, a2])
+    h0, h1 = 0.4, 0.01
+    gap_abs = 0.5 * h0 * (a1 + a2)
+    pos = np.array([[10.0, 10.0], [10.0 + a1 + a2 + gap_abs, 10.0]])
+    solver = ResistanceSolver(2)
+    i = np.array([0], np.int64)
+    j = np.array([1], np.int64)
+    blocks = np.empty((1, 6, 6))
+    rhs = np.zeros(6)
+    rhs[0], rhs[3] = load, -load
+    t = 0.0
+    for _ in range(100000):
+        b = pos[1:2] - pos[0:1]
+        r = float(np.linalg.norm(b))
+        h = 2 * (r - a1 - a2) / (a1 + a2)
+        if h <= h1 + 1e-12:
+            break
+        normals = b / r
+        K.pair_blocks(i, j, radii, np.array([h]), normals, np.array([False]), delta, 0.0, 0.0, blocks)
+        solver.factorize(i, j, blocks, radii)
+        q = solver.solve(rhs)
+        closing = q[0] - q[3]
+        dt = min(1e-3 * (h + delta) * (a1 + a2) / 2 / closing, (h - h1) * (a1 + a2) / 2 / closing)
+        K.advance_positions(pos, q, 0.0, dt, 1e9, 1e9, 0.0)
+        t += dt
+    assert h <= h1 + 1e-12
+    a_red = a1 * a2 / (a1 + a2)
+    s = a1 + a2
+    expect = s / (2 * load) * ((h0 - h1) * a1 * a2 / s + 2 * a_red ** 2 / s * math.log((h0 + delta) / (h1 + delta)))
+    assert t == pytest.approx(expect, rel=2e-3)
+    # the lubrication part dominates: a Stokes-only estimate is far off
+    assert t > 3 * s / (2 * load) * (h0 - h1) * a1 * a2 / s
+
+
+def test_single_particles_rotate_with_the_vorticity_and_add_only_einstein_stress():
+    cfg = SimulationConfig(2, 0.01, rate=2.0)
+    init = _two_particle_state(cfg, [[5.0, 7.0], [25.0, 30.0]], [1.0, 1.4])
+    eng = Engine(cfg, init.radii, init.lx, init.ly)
+    st = EngineState(init.positions.copy())
+    data = eng.step(st, advance=False, check_residual=True)
+    assert len(data.i) == 0
+    np.testing.assert_allclose(data.q, 0.0, atol=1e-14)
+    omega = data.q[2::3] - 0.5 * data.rate
+    np.testing.assert_allclose(omega, -1.0)
+    total = data.stress_hydro + data.stress_contact + data.stress_repulsive
+    np.testing.assert_allclose(total, [[0, 2.0 * eng.einstein], [2.0 * eng.einstein, 0]], atol=1e-14)
+    eng.advance(st, data)
+    np.testing.assert_allclose(st.positions[:, 0], init.positions[:, 0] + 2.0 * init.positions[:, 1] * data.dt)
+    np.testing.assert_allclose(st.positions[:, 1], init.positions[:, 1])
+
+
+def _dense_run(steps, stress=100.0, n=64, seed=3, mu=1.0, **kw):
+    cfg = SimulationConfig(n, 0.76, stress=stress, mu=mu, seed=seed, max_steps=steps, **kw)
+    sim = Simulation(cfg)
+    sim.check_residual = True
+    seen = []
+    sim.run(10.0, quiet=True, step_callback=lambda st, d: seen.append(d))
+    return sim, seen
+
+
+def test_coulomb_cap_force_balance_and_target_stress_every_step():
+    sim, seen = _dense_run(300)
+    mu = sim.config.mu
+    n_fric = 0
+    for d in seen:
+        assert d.residual < 1e-8
+        fric = (d.state == 1) | (d.state == 2)
+        n_fric += fric.sum()
+        ftn = np.linalg.norm(d.ft, axis=1)
+        limit = mu * (d.fn_spring - 1.0)
+        assert np.all(ftn[fric] <= limit[fric] * (1 + 1e-12) + 1e-14)
+        np.testing.assert_allclose(ftn[d.state == 1], limit[d.state == 1], rtol=1e-10)
+        assert np.all(d.fn_spring[fric] > 1.0)
+        # below the critical load: touching, frictionless
+        assert np.all(ftn[d.state == 3] == 0) and np.all(d.fn_spring[d.state == 3] <= 1.0)
+        assert np.all(d.in_contact[d.state != 0]) and not np.any(d.in_contact[d.state == 0])
+        sxy = [0.5 * (s[0, 1] + s[1, 0]) for s in (d.stress_hydro, d.stress_contact, d.stress_repulsive)]
+        assert sum(sxy) == pytest.approx(100.0, rel=1e-10)
+        assert np.all(np.abs(np.einsum("ij,ij->i", d.ft, d.normals)) <= 1e-10 * (1 + ftn))
+    assert n_fric > 0
+
+
+def test_infinite_friction_never_slides():
+    sim, seen = _dense_run(120, mu=math.inf)
+    assert sum(((d.state == 2).sum() for d in seen)) > 0
+    assert all((d.state != 1).all() for d in seen)
+
+
+def test_integrator_is_first_order():
+    """Two particles passing each other in shear: the error of the final
+    state halves with the step (forward Euler)."""
+    finals = []
+    for disp in (4e-3, 2e-3, 1e-3):
+        cfg = SimulationConfig(2, 0.01, rate=1.0, max_displacement=disp, kn=2e4, output_interval=1.0,
+                               timeseries_interval=1.0)
+        init = _two_particle_state(cfg, [[10.0, 20.0], [16.0, 17.9]], [1.0, 1.4])
+        sim = Simulation(cfg, initial=init)
+        sim.run(2.0, quiet=True)
+        finals.append(sim.state.positions.copy())
+    e1 = np.abs(finals[0] - finals[2]).max()
+    e2 = np.abs(finals[1] - finals[2]).max()
+    assert e1 > 0
+    assert 2.0 < e1 / e2 < 4.5
+
+
+def test_dilute_suspension_viscosity():
+    """At phi = 0.05 isolated spheres follow the flow and carry only the
+    single-particle (Einstein-like) stress 2.5 phi that the model adds, as
+    LF-DEM does; near pairs add a small positive lubrication stress."""
+    cfg = SimulationConfig(40, 0.05, rate=1.0, seed=2, timeseries_interval=0.0)
+    rows = []
+    sim = Simulation(cfg)
+    sim.run(0.5, quiet=True, step_callback=lambda st, d: rows.append(
+        sum(0.5 * (s[0, 1] + s[1, 0]) for s in (d.stress_hydro, d.stress_contact, d.stress_repulsive)) / d.rate))
+    eta = float(np.mean(rows))
+    einstein = 1 + 2.5 * sim.engine.phi
+    assert einstein - 1e-12 <= eta < einstein + 0.05
+    assert min(rows) >= einstein - 1e-9
+
+
+@pytest.mark.slow
+def test_shear_thickening_phi076():
+    """Seed 002 fig. 10: at phi = 0.76, bidisperse 1:1.4, mu = 1 the
+    relative viscosity at sigma = 100 sigma_0 is several times that at
+    0.1 sigma_0 and the frictional contact number rises with stress."""
+    out = {}
+    for stress in (0.1, 100.0):
+        cfg = SimulationConfig(64, 0.76, stress=stress, seed=5)
+        rec = []
+        Simulation(cfg).run(0.25, quiet=True, step_callback=lambda st, d: rec.append(
+            (st.strain, d.rate, np.count_nonzero((d.state == 1) | (d.state == 2)))))
+        a = np.array(rec)
+        late = a[:, 0] > 0.12
+        out[stress] = (stress / np.mean(a[late, 1]), 2 * np.mean(a[late, 2]) / 64)
+    eta_lo, z_lo = out[0.1]
+    eta_hi, z_hi = out[100.0]
+    print("eta_r, Z_f:", out)
+    assert eta_hi > 3 * eta_lo
+    assert z_hi > z_lo + 1.0
