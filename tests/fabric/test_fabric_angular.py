@@ -65,3 +65,17 @@ def test_errors():
     snap = Snapshot([[0.0, 0.0], [1.0, 0.0]], [0.5, 0.5], Box([10.0, 10.0]), Contacts([0], [1]))
     with pytest.raises(ValidationError, match="n_bins"):
         angular_distribution(snap, n_bins=1)
+
+
+def test_three_species_are_named_by_label():
+    pos, box, i, j = triangular_lattice(6, 6, 0.5)
+    species = np.arange(len(pos)) % 3 + 10
+    radii = np.array([0.3, 0.5, 0.4])[species - 10]          # radius order: 10 < 12 < 11
+    snap = Snapshot(pos, radii, box, Contacts(i, j), species=species)
+    g = angular_distribution(snap)
+    # names list the smaller species (by mean radius) first, like "SL"
+    assert set(g.values) == {"all", "10-10", "10-12", "10-11", "12-12", "12-11", "11-11"}
+    assert sum(g.n_contacts[k] for k in g.values if k != "all") == g.n_contacts["all"] == len(i)
+    lo = np.minimum(species[i], species[j])
+    hi = np.maximum(species[i], species[j])
+    assert g.n_contacts["12-11"] == np.sum((lo == 11) & (hi == 12))

@@ -28,7 +28,8 @@ class AngularDistribution:
     values : mapping of str to numpy.ndarray, shape (n_bins,)
         ``g(theta)`` per class: ``"all"`` and, when the snapshot has species,
         each unordered species pair (``"SS"``, ``"SL"``, ``"LL"`` for two
-        species ordered by radius).  Each is normalised by its own mean bin
+        species ordered by mean radius; ``"a-b"`` by label otherwise, the
+        smaller species first).  Each is normalised by its own mean bin
         count, so its mean is 1 (NaN for a class without contacts).
     counts : mapping of str to numpy.ndarray, shape (n_bins,)
         Raw counts (each contact counted at theta and theta + pi).

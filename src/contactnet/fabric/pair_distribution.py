@@ -28,7 +28,8 @@ class PairDistribution:
     theta_centres : numpy.ndarray, shape (n_theta,)
     g : mapping of str to numpy.ndarray, shape (n_r,)
         ``g_ab(r)`` per class: ``"all"`` and each unordered species pair
-        (``"SS"``, ``"SL"``, ``"LL"`` for two species ordered by radius).
+        (``"SS"``, ``"SL"``, ``"LL"`` for two species ordered by mean radius;
+        ``"a-b"`` by label otherwise, the smaller species first).
     g_theta : mapping of str to numpy.ndarray, shape (n_r, n_theta)
         ``g_ab(r, theta)``; its average over theta is ``g_ab(r)``.
     counts : mapping of str to numpy.ndarray, shape (n_r, n_theta)
