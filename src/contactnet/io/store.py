@@ -76,6 +76,7 @@ import fcntl
 import json
 import math
 import os
+import shutil
 import tempfile
 import time as _time
 import warnings
@@ -247,6 +248,7 @@ class SnapshotStore:
         self.commit_interval = float(commit_interval)
         self._file = None
         self._overlay = None
+        self._cow = None
         self._datasets = {}
         self._pending = {}
         self._last_commit = _time.monotonic()
@@ -259,13 +261,23 @@ class SnapshotStore:
                                   name="path")
         if mode == "r" and not exists:
             raise FormatError("no such file", self.path)
-        if mode in ("w", "x") or (mode == "a" and not exists):
-            self._create()
-        elif mode == "a":
-            self._open_append()
-        else:
-            self._open_read()
-        self._load()
+        self._marker_fd = None
+        try:
+            if mode in ("w", "x") or (mode == "a" and not exists):
+                self._check_no_live_writer()
+                self._acquire_marker()
+                self._create()
+            elif mode == "a":
+                self._open_append()
+            else:
+                self._open_read()
+            self._load()
+        except BaseException:
+            if self._file is not None:
+                self._file.close()
+                self._file = None
+            self._release_marker(remove=False)
+            raise
 
     # ------------------------------------------------------------------
     # opening
@@ -281,7 +293,8 @@ class SnapshotStore:
                 f.attrs["contactnet_version"] = _version()
                 f.create_dataset("_commit", data=np.zeros((2, COMMIT_SLOT_BYTES), dtype=np.uint8))
                 f.create_dataset("_log", shape=(0,), maxshape=(None,), dtype=np.uint8, chunks=(_LOG_CHUNK,))
-                for g in ("frames/index", "frames/particles", "frames/contacts", "frames/present", "tables"):
+                for g in ("frames/index", "frames/particles", "frames/contacts", "frames/present", "series",
+                          "tables"):
                     f.create_group(g)
                 catalog = {"schema": SCHEMA_VERSION, "dim": None, "particle_chunk": None, "contact_chunk": None,
                            "fields": [], "tables": {}, "next_id": 0,
@@ -324,11 +337,69 @@ class SnapshotStore:
             raise FormatError("the store is open for writing by another process; close the writer first",
                               self.path)
 
+    # The writer marker ``<path>.writing`` exists, flock-ed, while a writer has
+    # the store open, and is removed only after HDF5 has closed the file
+    # completely.  HDF5 clears its own "open for write" flag early during
+    # close, so that flag alone cannot tell a finished close from a killed one.
+    @property
+    def _marker_path(self) -> str:
+        return self.path + ".writing"
+
+    def _marker_state(self) -> str:
+        """``"none"``, ``"live"`` (a writer holds it) or ``"stale"`` (a writer died)."""
+        try:
+            fd = os.open(self._marker_path, os.O_RDONLY)
+        except FileNotFoundError:
+            return "none"
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except OSError:
+            return "live"
+        else:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            return "stale"
+        finally:
+            os.close(fd)
+
+    def _check_no_live_writer(self):
+        if self._marker_state() == "live":
+            raise FormatError("the store is open for writing by another process; close the writer first",
+                              self.path)
+
+    def _acquire_marker(self):
+        fd = os.open(self._marker_path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
+            raise FormatError("the store is open for writing by another process; close the writer first",
+                              self.path) from None
+        self._marker_fd = fd
+
+    def _release_marker(self, remove: bool = True):
+        if self._marker_fd is None:
+            return
+        if remove:
+            try:
+                os.unlink(self._marker_path)
+            except FileNotFoundError:
+                pass
+        os.close(self._marker_fd)
+        self._marker_fd = None
+
     def _open_read(self):
         h5py = self._h5py
         flags = self._superblock_flags()
+        marker = self._marker_state()
+        if marker == "live":
+            raise FormatError("the store is open for writing by another process; close the writer first",
+                              self.path)
         try:
-            if flags:
+            if marker == "stale" and not flags:
+                # killed during HDF5's close: the flag is already cleared, the rest may not be written
+                self._file = h5py.File(self.path, "r")
+                self.recovered = True
+            elif flags:
                 self._check_not_live()
                 # The last writer was killed: read through a superblock overlay.
                 self._overlay = PatchedSuperblockFile(self.path)
@@ -341,10 +412,12 @@ class SnapshotStore:
 
     def _open_append(self):
         h5py = self._h5py
+        self._check_no_live_writer()
         flags = self._superblock_flags()
-        if flags:
+        if flags or self._marker_state() == "stale":
             self._check_not_live()
             self._rebuild()
+        self._acquire_marker()
         self._check_format_file()
         try:
             self._file = h5py.File(self.path, "r+", libver=_LIBVER)
@@ -603,6 +676,7 @@ class SnapshotStore:
                 raise ValidationError(f"this store holds {self._catalog['dim']}D frames; got a {d}D snapshot",
                                       name="snapshot")
             return
+        self._begin_schema_change()
         g = self._file["frames/index"]
         specs = {"n_particles": (np.int64, ()), "n_contacts": (np.int64, ()), "particle_start": (np.int64, ()),
                  "contact_start": (np.int64, ()), "time": (np.float64, ()), "timestep": (np.int64, ()),
@@ -617,7 +691,8 @@ class SnapshotStore:
         self._catalog["dim"] = d
         self._dirty = self._catalog_dirty = True
 
-    def _field_for(self, kind: str, name: str, key, arr: np.ndarray, n_rows_first: int) -> dict:
+    def _field_for(self, kind: str, name: str, key, arr: np.ndarray, n_rows_first: int,
+                   create: bool = True) -> dict | None:
         dtype = arr.dtype
         if dtype.kind not in "biufc":
             what = name if key is None else f"{name}[{key!r}]"
@@ -630,6 +705,9 @@ class SnapshotStore:
             if (field["kind"] == kind and field["name"] == name and field.get("key") == key
                     and field["dtype"] == dtype.str and field["shape"] == tail):
                 return field
+        if not create:
+            return None
+        self._begin_schema_change()
         chunk_key = "particle_chunk" if kind == "particle" else "contact_chunk"
         if self._catalog[chunk_key] is None:
             if self._chunk_rows is not None:
@@ -712,10 +790,18 @@ class SnapshotStore:
             raise ValidationError(f"append() takes a contactnet.Snapshot (got {type(snapshot).__name__})",
                                   name="snapshot")
         d = snapshot.dim
-        self._ensure_index(d)
+        if self._catalog["dim"] is not None and self._catalog["dim"] != d:
+            raise ValidationError(f"this store holds {self._catalog['dim']}D frames; got a {d}D snapshot",
+                                  name="snapshot")
         arrays = self._snapshot_arrays(snapshot)
         n = snapshot.n_particles
         nc = -1 if snapshot.contacts is None else len(snapshot.contacts)
+        # validate every array first; new datasets are created in a copy of the file (see _begin_schema_change)
+        known = [self._field_for(kind, name, key, arr, 0, create=False) for kind, name, key, arr in arrays]
+        if self._catalog["dim"] is None or any(f is None for f in known):
+            self._write_pending()
+            self._begin_schema_change()
+        self._ensure_index(d)
         fields = [(self._field_for(kind, name, key, arr, n if kind == "particle" else max(nc, 1)), arr)
                   for kind, name, key, arr in arrays]
         k = len(self)
@@ -772,17 +858,59 @@ class SnapshotStore:
         self._commit = dict(self._commit, log=[int(start), int(payload.size)])
 
     def _do_commit(self):
-        if not self._dirty:
+        if self._dirty:
+            if self._catalog_dirty:
+                self._write_catalog()
+            self._commit = dict(self._commit, gen=self._commit["gen"] + 1, tables=dict(self._table_rows))
+            self._file.flush()
+            self._ds("/_commit")[self._commit["gen"] % 2] = encode_commit(self._commit)
+            self._file.flush()
+            self._catalog_dirty = False
+            self._dirty = False
+            self._last_commit = _time.monotonic()
+        self._end_schema_change()
+
+    def _begin_schema_change(self):
+        """Redirect writing to a copy of the file before HDF5 objects are created.
+
+        Creating a dataset or group rewrites the parent group's object header
+        in place, sometimes in several writes; a kill between them can leave
+        the parent (and every committed dataset in it) unreadable.  So the
+        store commits, closes the file, copies it, creates the new objects in
+        the copy, commits there and atomically renames the copy over the file
+        (:meth:`_end_schema_change`).  A kill before the rename leaves the old,
+        cleanly closed file.  New frame fields and new time-series tables or
+        columns are rare (usually the first frame and the first row), so the
+        copy is cheap in practice.  Tables written with :meth:`write_table`
+        live in their own group and are created in place: an interrupted
+        ``write_table`` can lose analysis tables, never frames or time series.
+        """
+        if self._cow is not None:
             return
-        if self._catalog_dirty:
-            self._write_catalog()
-        self._commit = dict(self._commit, gen=self._commit["gen"] + 1, tables=dict(self._table_rows))
-        self._file.flush()
-        self._ds("/_commit")[self._commit["gen"] % 2] = encode_commit(self._commit)
-        self._file.flush()
-        self._catalog_dirty = False
-        self._dirty = False
-        self._last_commit = _time.monotonic()
+        self._do_commit()
+        self._file.close()
+        self._datasets = {}
+        folder = os.path.dirname(os.path.abspath(self.path))
+        fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(self.path)}.cow-", suffix=".h5", dir=folder)
+        os.close(fd)
+        try:
+            shutil.copyfile(self.path, tmp)
+            shutil.copymode(self.path, tmp)
+            self._file = self._h5py.File(tmp, "r+", libver=_LIBVER)
+        except BaseException:
+            os.unlink(tmp)
+            self._file = self._h5py.File(self.path, "r+", libver=_LIBVER)
+            raise
+        self._cow = tmp
+
+    def _end_schema_change(self):
+        if self._cow is None:
+            return
+        self._file.close()
+        self._datasets = {}
+        os.replace(self._cow, self.path)
+        self._cow = None
+        self._file = self._h5py.File(self.path, "r+", libver=_LIBVER)
 
     def flush(self) -> None:
         """Write buffered table rows and commit everything appended so far."""
@@ -807,6 +935,7 @@ class SnapshotStore:
             if self._overlay is not None:
                 self._overlay.close()
                 self._overlay = None
+            self._release_marker(remove=self._cow is None)
 
     def _trim(self):
         n = len(self)
@@ -911,8 +1040,11 @@ class SnapshotStore:
         return sorted(set(self._catalog["tables"]) | set(self._pending))
 
     def _create_table(self, name: str, dtypes: dict, appendable: bool):
+        if appendable:
+            self._begin_schema_change()
         tid = self._new_id()
-        group = f"/tables/t{tid:04d}"
+        group = f"/series/t{tid:04d}" if appendable else f"/tables/t{tid:04d}"
+        self._file.require_group(group.rsplit("/", 1)[0])
         self._file.create_group(group)
         self._catalog["tables"][name] = {"path": group, "columns": [], "appendable": appendable}
         self._table_rows[name] = 0
@@ -922,6 +1054,8 @@ class SnapshotStore:
 
     def _add_column(self, table: str, column: str, dtype: np.dtype, rows: int | None = None):
         spec = self._catalog["tables"][table]
+        if spec["appendable"]:
+            self._begin_schema_change()
         path = f"{spec['path']}/c{len(spec['columns']):04d}"
         rows = self._table_rows.get(table, 0) if rows is None else rows
         kwargs = {} if spec["appendable"] else _COMPRESSION
