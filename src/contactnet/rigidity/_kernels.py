@@ -59,50 +59,55 @@ def _tail(c, ci, cj, tail_i, parent):
 @njit
 def _find_pebble(root, pin_a, pin_b, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter,
                  stack_node, stack_pos):
-    """Depth-first search from ``root`` for a free pebble not on ``pin_a``/``pin_b``.
+    """Breadth-first search from ``root`` for the nearest free pebble not on ``pin_a``/``pin_b``.
 
     On success the path is reversed so that ``root`` gains one free pebble and
     True is returned; the pinned nodes may be walked through but never give
-    their pebbles.  Iterative, O(nodes visited * k).
+    their pebbles.  ``stack_node`` is the queue and ``stack_pos[q]`` packs the
+    queue index of the node that reached entry ``q`` with the slot of the
+    copy used (``index * k + slot``).  Breadth first takes the nearest pebble:
+    short paths, and far smaller searches than depth first when pebbles are
+    scarce near the rigidity transition.  Iterative, O(nodes visited * k).
     """
     counter[0] += 1
     s = counter[0]
     stamp[root] = s
-    depth = 0
+    head = 0
+    tail = 1
     stack_node[0] = root
-    stack_pos[0] = 0
-    while depth >= 0:
-        x = stack_node[depth]
-        p = stack_pos[depth]
-        if p >= outc[x]:
-            depth -= 1
-            continue
-        stack_pos[depth] = p + 1
-        c = out_edge[x, p]
-        y = _head(c, ci, cj, tail_i, parent)
-        if stamp[y] == s:
-            continue
-        stamp[y] = s
-        if free[y] > 0 and y != pin_a and y != pin_b:
-            # y takes over copy c; every node on the path takes over the copy leading to it
-            out_edge[y, outc[y]] = c
-            outc[y] += 1
-            free[y] -= 1
-            tail_i[c] = not tail_i[c]
-            d = depth
-            while d > 0:
-                prev = out_edge[stack_node[d - 1], stack_pos[d - 1] - 1]
-                out_edge[stack_node[d], stack_pos[d] - 1] = prev
-                tail_i[prev] = not tail_i[prev]
-                d -= 1
-            idx = stack_pos[0] - 1
-            outc[root] -= 1
-            out_edge[root, idx] = out_edge[root, outc[root]]
-            free[root] += 1
-            return True
-        depth += 1
-        stack_node[depth] = y
-        stack_pos[depth] = 0
+    stack_pos[0] = -1
+    kk = out_edge.shape[1]
+    while head < tail:
+        x = stack_node[head]
+        for p in range(outc[x]):
+            c = out_edge[x, p]
+            y = _head(c, ci, cj, tail_i, parent)
+            if stamp[y] == s:
+                continue
+            stamp[y] = s
+            stack_node[tail] = y
+            stack_pos[tail] = head * kk + p
+            if free[y] > 0 and y != pin_a and y != pin_b:
+                out_edge[y, outc[y]] = c
+                outc[y] += 1
+                free[y] -= 1
+                tail_i[c] = not tail_i[c]
+                q = head
+                slot = p
+                while stack_pos[q] >= 0:
+                    up = stack_pos[q] // kk
+                    up_slot = stack_pos[q] % kk
+                    prev = out_edge[stack_node[up], up_slot]
+                    out_edge[stack_node[q], slot] = prev
+                    tail_i[prev] = not tail_i[prev]
+                    q = up
+                    slot = up_slot
+                outc[root] -= 1
+                out_edge[root, slot] = out_edge[root, outc[root]]
+                free[root] += 1
+                return True
+            tail += 1
+        head += 1
     return False
 
 
