@@ -164,10 +164,11 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
         Friction coefficient.  When given and the contacts carry
         ``normal_force`` and ``tangential_force``, the states come from
         ``contactnet.classify_contacts(contacts, mu)`` (Coulomb criterion).
-        ``mu=inf`` without forces makes every touching frictional contact
-        non-sliding.  When ``mu`` is None the contacts' own states are used; if
-        they have none either, every pair is taken as a non-sliding contact,
-        the ``mu -> inf`` limit of seed 002.
+        ``mu=inf`` without forces makes every sliding contact non-sliding
+        (frictionless and lubricated ones keep their state).  When ``mu`` is
+        None the contacts' own states are used; if they have none either,
+        every pair is taken as a non-sliding contact, the ``mu -> inf`` limit
+        of seed 002 (forces are then not looked at).
     model : {"frictional", "central"}
         ``"frictional"``: disks as rigid bodies with 3 degrees of freedom, the
         (3, 3) body-bar game of Henkes et al.; a non-sliding contact is two
