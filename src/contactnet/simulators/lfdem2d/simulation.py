@@ -312,10 +312,10 @@ class Simulation:
                         store.append_row("timeseries", row)
                         self._rows["timeseries"] += 1
                     self._next_row = self._next_row + 1 if ts > 0 else self._next_row
-                jammed = cfg.control == "stress" and data.rate <= 0.0
+                jammed = bool(cfg.control == "stress" and data.rate <= 0.0)
                 if jammed != self._was_jammed:
                     code = 1 if jammed else 2
-                    events.append((EVENT_CODES[code], st.strain, st.time))
+                    events.append((EVENT_CODES[code], float(st.strain), float(st.time)))
                     if store is not None:
                         store.append_row("events", {"strain": st.strain, "time": st.time, "step": st.step,
                                                     "code": code, "rate": data.rate})
@@ -337,7 +337,7 @@ class Simulation:
                     break
                 if jammed and st.jammed_time > cfg.jamming_time:
                     status = "jammed"
-                    events.append((EVENT_CODES[3], st.strain, st.time))
+                    events.append((EVENT_CODES[3], float(st.strain), float(st.time)))
                     if store is not None:
                         store.append_row("events", {"strain": st.strain, "time": st.time, "step": st.step,
                                                     "code": 3, "rate": data.rate})
@@ -359,4 +359,5 @@ class Simulation:
             bar.close()
             if store is not None:
                 store.close()
-        return RunResult(status, st.strain, st.time, steps, self._n_frames, _time.monotonic() - t0, tuple(events))
+        return RunResult(status, float(st.strain), float(st.time), steps, self._n_frames, _time.monotonic() - t0,
+                         tuple(events))
