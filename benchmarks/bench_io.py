@@ -5,11 +5,13 @@ in LAMMPS's default format (``%d`` for integers, ``%g`` for floats, a
 trailing space on every row), 10^6 atoms x 10 frames (~870 MB), written to a
 temporary directory (never the repository).
 
-Each reader runs in a fresh process pinned to one core (``taskset -c 0``
-where available; OVITO with ``OVITO_THREAD_COUNT=1``).  Reported: median
+Each reader runs single-threaded in a fresh process (OVITO with
+``OVITO_THREAD_COUNT=1``; ``--pin`` also pins it to core 0 with taskset).  Reported: median
 wall time over ``--repeat`` runs, MB/s of text parsed, and the peak RSS
 growth of the reading process over its state after imports and JIT warm-up
-(one frame's arrays for 11 float64 columns of 10^6 atoms = 88 MB).
+(one frame's arrays for 11 float64 columns of 10^6 atoms = 88 MB).  CPU
+time (``time.process_time``) is reported beside wall time: on a shared
+machine it is the better measure of what one core does.
 
     python benchmarks/bench_io.py            # 10^6 atoms x 10 frames
     python benchmarks/bench_io.py --quick    # 10^5 atoms x 3 frames
@@ -30,6 +32,7 @@ import time
 import numpy as np
 
 COLUMNS = "id type x y z vx vy vz fx fy fz"
+PIN = False   # --pin: run each reader under taskset -c 0
 
 
 def write_dump(path, n_atoms, n_frames, seed=1):
@@ -89,21 +92,24 @@ def child_contactnet(path, warm):
     base = _rss_mb()
     _reset_peak()
     t0 = time.perf_counter()
+    c0 = time.process_time()
     n = 0
     for snap in read_lammps_dump(path, radius=0.5):
         n += snap.n_particles
         del snap
     dt = time.perf_counter() - t0
-    return {"seconds": dt, "atoms": n, "peak_mb": _peak_mb() - base}
+    return {"seconds": dt, "cpu_seconds": time.process_time() - c0, "atoms": n, "peak_mb": _peak_mb() - base}
 
 
 def child_loadtxt(path, n_atoms):
     base = _rss_mb()
     _reset_peak()
     t0 = time.perf_counter()
+    c0 = time.process_time()
     table = np.loadtxt(path, skiprows=9, max_rows=n_atoms)   # one frame
     dt = time.perf_counter() - t0
-    return {"seconds": dt, "atoms": table.shape[0], "peak_mb": _peak_mb() - base, "frames": 1}
+    return {"seconds": dt, "cpu_seconds": time.process_time() - c0, "atoms": table.shape[0],
+            "peak_mb": _peak_mb() - base, "frames": 1}
 
 
 def child_ovito(path):
@@ -112,18 +118,19 @@ def child_ovito(path):
     base = _rss_mb()
     _reset_peak()
     t0 = time.perf_counter()
+    c0 = time.process_time()
     pipeline = import_file(path)
     n = 0
     for frame in range(pipeline.source.num_frames):
         data = pipeline.compute(frame)
         n += data.particles.count
     dt = time.perf_counter() - t0
-    return {"seconds": dt, "atoms": n, "peak_mb": _peak_mb() - base}
+    return {"seconds": dt, "cpu_seconds": time.process_time() - c0, "atoms": n, "peak_mb": _peak_mb() - base}
 
 
 def _run_child(which, args):
     cmd = [sys.executable, __file__, "--child", which, *map(str, args)]
-    if shutil.which("taskset"):
+    if PIN and shutil.which("taskset"):
         cmd = ["taskset", "-c", "0", *cmd]
     env = dict(os.environ, OVITO_THREAD_COUNT="1", NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1")
     out = subprocess.run(cmd, capture_output=True, text=True, env=env)
@@ -138,8 +145,12 @@ def main(argv=None):
     parser.add_argument("--atoms", type=int, default=None)
     parser.add_argument("--frames", type=int, default=None)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--pin", action="store_true", help="pin each reader to core 0 with taskset")
+    parser.add_argument("--json", help="also write the results to this JSON file")
     parser.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    global PIN
+    PIN = args.pin
     if args.child:
         which, *rest = args.child
         if which == "contactnet":
@@ -180,16 +191,23 @@ def main(argv=None):
                 print(f"{name:14s} failed: {runs['error']}")
                 continue
             sec = statistics.median(r["seconds"] for r in runs)
+            cpu = statistics.median(r["cpu_seconds"] for r in runs)
             peak = statistics.median(r["peak_mb"] for r in runs)
-            results[name] = {"seconds": sec, "mb_per_s": nbytes / 1e6 / sec, "peak_mb": peak,
+            results[name] = {"seconds": sec, "cpu_seconds": cpu, "mb_per_s": nbytes / 1e6 / sec,
+                             "mb_per_cpu_s": nbytes / 1e6 / cpu, "peak_mb": peak,
                              "runs": [round(r["seconds"], 3) for r in runs]}
-            print(f"{name:14s} {nbytes / 1e6:8.0f} MB  median {sec:7.2f} s  {nbytes / 1e6 / sec:7.0f} MB/s  "
-                  f"peak +{peak:6.0f} MB ({peak / frame_arrays_mb:.2f} x one frame's arrays)  runs {results[name]['runs']}")
-        base = results.get("contactnet", {}).get("mb_per_s")
-        for name in ("numpy.loadtxt", "ovito"):
-            other = results.get(name, {}).get("mb_per_s")
-            if base and other:
-                print(f"contactnet / {name}: {base / other:.2f}x")
+            print(f"{name:14s} {nbytes / 1e6:6.0f} MB  wall {sec:6.2f} s = {nbytes / 1e6 / sec:5.0f} MB/s  "
+                  f"cpu {cpu:6.2f} s = {nbytes / 1e6 / cpu:5.0f} MB/s  peak +{peak:5.0f} MB "
+                  f"({peak / frame_arrays_mb:.2f} x one frame's arrays)  wall runs {results[name]['runs']}")
+        for key, label in (("mb_per_s", "wall"), ("mb_per_cpu_s", "cpu")):
+            base = results.get("contactnet", {}).get(key)
+            for name in ("numpy.loadtxt", "ovito"):
+                other = results.get(name, {}).get(key)
+                if base and other:
+                    print(f"contactnet / {name} ({label} time): {base / other:.2f}x")
+        if args.json:
+            with open(args.json, "w") as fh:
+                json.dump({"atoms": n_atoms, "frames": n_frames, "bytes": size, "results": results}, fh, indent=1)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -306,4 +306,7 @@ def _joined(atoms, contacts, mu, atoms_path, contacts_path, check_branch, eps):
             raise FormatError(f"the atoms file has a frame at timestep {snap.timestep} that the contact file has "
                               f"not (it has no more frames; expected the same timesteps in both)",
                               str(contacts_path), None)
-        yield join_contacts(snap, frame, mu, str(atoms_path), check_branch, eps)
+        joined = join_contacts(snap, frame, mu, str(atoms_path), check_branch, eps)
+        snap = frame = None
+        yield joined
+        joined = None

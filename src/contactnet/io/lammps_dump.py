@@ -254,6 +254,7 @@ class _DumpStream:
                 if snap is None:
                     return
                 yield snap
+                snap = None   # drop our reference before parsing the next frame: one frame in memory
                 k += 1
         finally:
             src.close()

@@ -279,6 +279,7 @@ class _LocalStream:
                 if frame is None:
                     return
                 yield frame
+                frame = None
                 k += 1
         finally:
             src.close()
