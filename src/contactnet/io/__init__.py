@@ -14,6 +14,7 @@ _NAMES = {
     "read_lammps_dump": "lammps",
     "read_lammps_local": "lammps",
     "read_lammps": "lammps",
+    "parse_column_map": "lammps",
     "read_lfdem": "lfdem",
     "read_lfdem_data": "lfdem",
     "SnapshotStore": "store",
