@@ -17,7 +17,7 @@ from .lammps_header import FrameHeader, FrameSelector, read_header
 __all__ = ["read_lammps_dump", "DumpLayout", "count_frames"]
 
 #: Column names LAMMPS writes as integers.
-INT_COLUMNS = frozenset({"id", "type", "mol", "ix", "iy", "iz", "proc", "procp1", "element"} - {"element"})
+INT_COLUMNS = frozenset({"id", "type", "mol", "ix", "iy", "iz", "proc", "procp1"})
 
 #: Coordinate column families, in order of preference.
 COORDINATE_STYLES = (("x", "y", "z"), ("xs", "ys", "zs"), ("xu", "yu", "zu"), ("xsu", "ysu", "zsu"))
@@ -337,6 +337,7 @@ class _DumpStream:
                                       header.first_row_line + bad)
                 vel = np.ascontiguousarray(vel[:, :2])
             elif dim == 3 and vel.shape[1] == 2:
+                views["vx"], views["vy"] = vel[:, 0].copy(), vel[:, 1].copy()   # no vz: kept by name
                 vel = None
         omega = views.pop("angular_velocities", None)
         if omega is not None and omega.ndim == 2 and dim == 2:
