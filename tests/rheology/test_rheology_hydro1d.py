@@ -75,3 +75,17 @@ def test_validation():
         simulate_hydrodynamic_1d(MODEL, 0.2, 1.0, boundary="wall")
     with pytest.raises(ValidationError, match="initial"):
         simulate_hydrodynamic_1d(MODEL, 0.2, 1.0, n=8, initial=(np.ones(3), np.ones(3)))
+
+
+def test_nonlinear_unstable_run_jams_locally_and_stops_on_runaway():
+    from contactnet.rheology import jamming_events
+
+    res = simulate_hydrodynamic_1d(MODEL, 0.15, 3000.0, length=400.0, n=32, amplitude=1e-3)
+    assert not res.completed and 1500.0 < res.t_stop < 3000.0
+    assert res.rate[-1].min() > -10 * MODEL.rate(0.15) - 1e-12  # stopped at the runaway floor
+    node = int(np.argmin(res.rate[-1]))
+    ev = jamming_events(res.rate[:, node], time=res.t)
+    assert ev.n_events == 1 and ev.censored[0]  # jammed from some time on, up to the stop
+    assert res.mean_rate[-1] < res.mean_rate[0]  # the jammed band slows the macroscopic flow
+    flowing = simulate_hydrodynamic_1d(MODEL, 0.5, 100.0, length=400.0, n=16)
+    assert flowing.completed and flowing.t_stop == 100.0

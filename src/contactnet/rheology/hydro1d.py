@@ -106,6 +106,12 @@ class HydroResult:
     length : float
     boundary : str
     sigma0 : float
+    completed : bool
+        ``False`` when the run was stopped early because the local rate ran
+        away below ``-runaway`` (see :func:`simulate_hydrodynamic_1d`); the
+        arrays then end at the last output time before the stop.
+    t_stop : float
+        Time at which the integration ended.
     """
 
     t: np.ndarray
@@ -117,6 +123,8 @@ class HydroResult:
     length: float
     boundary: str
     sigma0: float
+    completed: bool = True
+    t_stop: float = np.nan
 
     def mode_amplitude(self, mode=1):
         """Projection of ``sigma - sigma0`` on the ``mode``-th eigenfunction, shape (m,).
@@ -140,7 +148,8 @@ class HydroResult:
 
 
 def simulate_hydrodynamic_1d(model: GranularFlowCurve, sigma0, t_end, *, length=1.0, n=64, boundary="stress",
-                             amplitude=1e-6, mode=1, initial=None, n_out=101, rtol=1e-9, atol=1e-13):
+                             amplitude=1e-6, mode=1, initial=None, n_out=101, rtol=1e-9, atol=1e-13,
+                             runaway=None):
     r"""Integrate the 1D hydrodynamic model of seed 000 under stress control.
 
     Parameters
@@ -175,7 +184,12 @@ def simulate_hydrodynamic_1d(model: GranularFlowCurve, sigma0, t_end, *, length=
     rtol, atol : float
         Tolerances of the implicit BDF integrator (``scipy.integrate.solve_ivp``
         with the banded Jacobian sparsity of the second-order stencil).
-
+    runaway : float, optional
+        Stop (``completed=False``) when the local rate falls below
+        ``-runaway``; default ten times the stationary rate ``|rate(sigma0)|``.
+        Where the rate is negative the relaxation ``-rate (w - w*)`` pushes
+        ``w`` away from ``w*``, so the rate runs away and the integrator would
+        otherwise crawl with ever smaller steps.
     Returns
     -------
     HydroResult
@@ -185,7 +199,12 @@ def simulate_hydrodynamic_1d(model: GranularFlowCurve, sigma0, t_end, *, length=
     ValidationError
         Bad parameters (``a <= 0``, wrong shapes, ...).
     SimulationError
-        The integrator failed or the stress left ``sigma > 0``.
+        The integrator failed or the stress left ``sigma > 0``.  Deep in the
+        nonlinear regime of an unstable state the local rate can turn
+        negative; the relaxation ``-rate (w - w*)`` then pushes ``w`` away from
+        ``w*`` and the rate runs away, which ends the integration (with
+        ``a = 0.4, b = c = 1, sigma0 = 0.15, L = 400`` and amplitude 1e-3 near
+        ``t = 2100``).
 
     Notes
     -----
@@ -265,15 +284,34 @@ def simulate_hydrodynamic_1d(model: GranularFlowCurve, sigma0, t_end, *, length=
     pattern = (abs(lap) + eye) != 0
     sparsity = bmat([[pattern, eye], [eye, eye]]).astype(bool)
     t_eval = np.linspace(0.0, t_end, int(n_out))
-    sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([sig_init, w_init]), method="BDF", t_eval=t_eval,
-                    rtol=rtol, atol=atol, jac_sparsity=sparsity)
+    floor = 10.0 * abs(float(model.rate(sigma0))) if runaway is None else check_scalar(runaway, "runaway",
+                                                                                            positive=True)
+
+    def runaway_event(_t, u):
+        sig = np.maximum(u[:ny], 0.0)
+        return float(np.min(a * np.sqrt(sig) + c * sig * sig - u[ny:])) + floor
+
+    runaway_event.terminal = True
+    runaway_event.direction = -1
+    try:
+        sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([sig_init, w_init]), method="BDF", t_eval=t_eval,
+                        rtol=rtol, atol=atol, jac_sparsity=sparsity, events=runaway_event)
+    except RuntimeError as exc:  # singular Newton matrix in the implicit step
+        raise SimulationError(f"hydrodynamic model integration failed: {exc}") from exc
     if not sol.success:
-        raise SimulationError(f"hydrodynamic model integration failed at t = {sol.t[-1] if sol.t.size else 0}: "
-                              f"{sol.message}")
+        hint = ""
+        if sol.y.size and np.min(a * np.sqrt(np.maximum(sol.y[:ny, -1], 0)) + c * sol.y[:ny, -1] ** 2
+                                            - sol.y[ny:, -1]) < 0:
+            hint = (" (the local rate became negative; there the relaxation -rate (w - w*) of seed 000 drives "
+                    "w away from w* and the rate runs away)")
+        raise SimulationError(f"hydrodynamic model integration failed near t = {sol.t[-1] if sol.t.size else 0}: "
+                              f"{sol.message}{hint}")
     sig = sol.y[:ny].T
     w = sol.y[ny:].T
     if np.any(sig <= 0):
         raise SimulationError("the stress became non-positive: the model left its domain sigma > 0")
     rate = a * np.sqrt(sig) + c * sig * sig - w
+    stopped = sol.status == 1
+    t_stop = float(sol.t_events[0][0]) if stopped else float(t_end)
     return HydroResult(t=sol.t, y=y, sigma=sig, w=w, rate=rate, mean_rate=rate.mean(axis=1), length=length,
-                       boundary=boundary, sigma0=sigma0)
+                       boundary=boundary, sigma0=sigma0, completed=not stopped, t_stop=t_stop)
