@@ -27,10 +27,10 @@ from contactnet.io import SnapshotStore
 from test_store import assert_same_snapshot, random_snapshot
 
 PAGE = 4096
-#: Also check writes torn at a page boundary (see the module docstring: HDF5
-#: rewrites metadata entries in place, and an entry torn by the kernel is not
-#: recoverable at the HDF5 level; these states are reported, not asserted).
-TORN = False
+#: Also check every write torn at a page boundary (Linux may stop a multi-page
+#: write between pages when SIGKILL arrives).  The store allocates HDF5 file
+#: space in 4 KiB pages, so no metadata entry straddles a page boundary.
+TORN = True
 
 
 class RecordingFile(io.RawIOBase):

@@ -33,40 +33,50 @@ in every particle dataset that holds the frame.
 Crash safety
 ------------
 A writer killed with SIGKILL at any moment leaves a file that opens and holds
-every frame whose :meth:`SnapshotStore.append` had returned.  The design:
+every frame whose :meth:`SnapshotStore.append` had returned; an interrupted
+append never damages earlier frames.  HDF5 rewrites its own metadata in place
+and can be left unreadable by a kill between two of those writes, so the
+store never relies on HDF5 being consistent after a kill:
 
-1. *Commit record.*  Readers see only what the commit record says:
-   ``frames``, the next particle and contact rows, the catalog version and
-   each table's row count.  An append writes its data, flushes HDF5
-   (``H5Fflush``: every dirty chunk and metadata entry reaches the OS), then
-   writes the new record into the older of two slots (generation number +
-   CRC32, so a torn write leaves the other slot valid), then flushes again.
-   Data beyond the committed counts are ignored.
+1. *Commit record.*  Readers see only what the commit record says: the
+   number of frames, the next particle and contact rows, the catalog version
+   and each table's row count.  A commit flushes HDF5 (``H5Fflush``: every
+   dirty chunk and metadata entry reaches the OS), then writes the record
+   into the older of two slots (generation number + CRC32, so a torn slot
+   leaves the other valid), then flushes again.  Data beyond the committed
+   counts are ignored.
 2. *Write-once data.*  Each frame's ragged rows start on a chunk boundary,
-   so the compressed chunks of a committed frame are never rewritten (a
-   rewrite of a compressed chunk moves it).  Per-frame index arrays and
-   time-series columns are unfiltered; their chunks are rewritten in place
-   with the old rows' bytes unchanged.
-3. *No reuse of freed space.*  Files are created with HDF5's file-space
-   strategy ``"none"``: space freed in a session is never handed out again,
-   so nothing written after the last commit can overwrite bytes that the
-   committed metadata still points to.
-4. *Catalog versions are appended, never edited*, so a new field, table or
-   metadata change becomes visible atomically with the commit that names it.
-5. *Reopening.*  HDF5 (superblock version 3) marks a file open-for-write and
-   refuses to reopen it after a crash until the flag is cleared.  Mode
-   ``"r"`` reads such a file through a read-only overlay that presents a
-   superblock with the flag cleared (the file on disk is not changed); mode
-   ``"a"`` rebuilds the committed content into a fresh file and atomically
-   replaces the damaged one (a :class:`~contactnet.errors.TruncatedFileWarning`
-   says how many frames were kept).  A file still held by a live writer (HDF5's
-   ``flock``) is refused with a clear error.
+   so the compressed chunks of a committed frame are never rewritten.
+   Per-frame index arrays and time-series columns are unfiltered, so their
+   chunks are rewritten in place, with the committed rows' bytes unchanged.
+3. *Page-aligned metadata.*  File space is allocated in 4 KiB pages (HDF5
+   paged aggregation), so no metadata entry straddles a page boundary: a
+   write the kernel stops between pages cannot tear one.
+4. *Copy-on-write for new objects.*  Creating a dataset or group rewrites the
+   parent group's header, sometimes in several writes.  New frame fields and
+   new time-series tables or columns (rare: usually the first frame and the
+   first row) are therefore created in a copy of the file that replaces it
+   by an atomic rename.  Catalog versions are appended, never edited.
+   Analysis tables (:meth:`SnapshotStore.write_table`) live in their own
+   group and are created in place: an interrupted ``write_table`` can lose
+   analysis tables, never frames or time series.
+5. *Reopening.*  A writer holds ``<path>.writing`` (with an ``flock``) and
+   removes it only after HDF5 has closed the file: HDF5's own "open for
+   write" superblock flag is cleared early during a close and, after a kill,
+   makes HDF5 refuse the file.  Mode ``"r"`` reads a file left by a dead
+   writer through a read-only overlay that presents a superblock with the
+   flag cleared (nothing is written); mode ``"a"`` rebuilds the committed
+   content into a fresh file and atomically replaces the damaged one (a
+   :class:`~contactnet.errors.TruncatedFileWarning` says how many frames were
+   kept).  A file held by a live writer is refused with a clear error.
 
-What stays exposed: HDF5 rewrites its own metadata entries (object headers,
-chunk-index blocks) in place; a kill that tears one of those writes across
-a page boundary can still make a dataset unreadable.  Steps 2-4 keep such
-rewrites to a few per append, and the SIGKILL test in
-``tests/io/test_store_crash.py`` checks hundreds of random kill points.
+``tests/io/test_store_crashpoints.py`` records every write the HDF5 library
+issues (and every copy and rename) for a session that appends frames, adds
+fields, rows and metadata and truncates, rebuilds the file as it would be
+after a kill before each write (and with each write torn at a page boundary)
+and checks that every such state opens with the expected frames bit for bit;
+``tests/io/test_store_crash.py`` kills real writers at random moments.
+Power loss (unflushed OS buffers) is not covered: the store does not fsync.
 """
 
 from __future__ import annotations
@@ -287,7 +297,7 @@ class SnapshotStore:
         fd, tmp = tempfile.mkstemp(prefix=".store-", suffix=".h5.tmp", dir=folder)
         os.close(fd)
         try:
-            with h5py.File(tmp, "w", libver=_LIBVER, fs_strategy="none", fs_persist=False) as f:
+            with h5py.File(tmp, "w", libver=_LIBVER, fs_strategy="page", fs_page_size=4096, fs_persist=False) as f:
                 f.attrs["format"] = _FORMAT
                 f.attrs["schema_version"] = SCHEMA_VERSION
                 f.attrs["contactnet_version"] = _version()
