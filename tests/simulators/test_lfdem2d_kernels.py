@@ -277,3 +277,23 @@ def test_pair_geometry_and_overlap_push():
     worst = K.overlap_push(3, i, j, branch, radii, 0.0, push)
     assert worst == pytest.approx(0.4)
     np.testing.assert_allclose(push, [[-0.05, 0], [0.05, -0.2], [0, 0.2]])
+
+
+def test_public_force_wrappers_validate_and_agree_with_kernels():
+    from contactnet.errors import ValidationError
+    from contactnet.simulators.lfdem2d.forces import (contact_forces, electrostatic_repulsion,
+                                                      lubrication_resistances, pair_resistance_matrix)
+
+    r = lubrication_resistances([1.0, 1.4], [1.4, 1.0], [0.1, -0.01])
+    ref = naive.jeffrey_onishi_pair(1.4, 1.0, 0.0, 1e-3)
+    np.testing.assert_allclose(r[1], [ref[k] for k in ("XA11", "YA11", "YB11", "YB21", "YC11", "YC12", "YC22")])
+    g = pair_resistance_matrix([0.6, 0.8], 1.0, 1.4, 0.2)
+    np.testing.assert_allclose(g, naive.pair_resistance_naive([0.6, 0.8], naive.jeffrey_onishi_pair(1, 1.4, 0.2,
+                                                                                                      1e-3)))
+    with pytest.raises(ValidationError, match="unit vector"):
+        pair_resistance_matrix([1.0, 1.0], 1.0, 1.0, 0.1)
+    with pytest.raises(ValidationError, match="one entry per pair"):
+        lubrication_resistances([1.0], [1.0, 2.0], [0.1])
+    st, fn, ft, xi = contact_forces([[1.0, 0.0]], [-0.01], [1.0], [1.0], [[0.0, 0.03]], 2e4, 1e4, math.inf, 1.0)
+    assert st[0] == 2 and ft[0, 1] == pytest.approx(300.0)
+    assert electrostatic_repulsion([2.05], [1.0], [1.0])[0] == pytest.approx(math.exp(-1.0))
