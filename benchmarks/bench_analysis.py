@@ -22,14 +22,16 @@ import time
 import numpy as np
 
 
-def _median_time(fn, repeat):
-    times = []
-    out = None
+def _median_times(fn, repeat):
+    """Median wall-clock and median CPU seconds of this process (CPU time is less sensitive to a shared,
+    oversubscribed machine; the kernels are single-threaded, so on an idle core the two agree)."""
+    wall, cpu = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def _peak_mb():
@@ -95,11 +97,11 @@ def case_snapshot(n, repeat):
         ("stress: parts, stresslets (N,2,2), invariants", stress_all),
         ("ALL network + fabric + stress", everything),
         ("structure: hexatic psi_6 (cutoff 1.4 d)", lambda: fab.hexatic(snap)),
-        ("structure: g_ab(r, theta), r_max = 5 d", lambda: fab.pair_distribution(snap, r_max=5.0, n_r=100)),
+        ("structure: g_ab(r, theta), r_max = 3 d", lambda: fab.pair_distribution(snap, r_max=3.0, n_r=60)),
     ]
     for name, fn in cases:
         fn()                                        # compile + warm up
-        rows[name], _ = _median_time(fn, repeat)
+        rows[name] = _median_times(fn, repeat)
     return {"n": snap.n_particles, "n_contacts": len(snap.contacts), "rows": rows, "peak_mb": _peak_mb()}
 
 
@@ -119,12 +121,14 @@ def jittered_fcc(n_target, jitter, seed=0):
 def case_steinhardt(n, repeat):
     import contactnet.fabric as fab
 
-    snap = jittered_fcc(n, 0.06)
-    cutoff = 1.4
+    # small jitter and a cut-off between the shells (1 and 1.414 diameters): both codes see the same 12
+    # neighbours, so the comparison is of speed, not of float32 rounding at the cut-off
+    snap = jittered_fcc(n, 0.02)
+    cutoff = 1.2
     out = {"n": snap.n_particles}
     fn = lambda: fab.steinhardt(snap, 6, cutoff)       # noqa: E731
     q6 = fn()
-    out["contactnet"], _ = _median_time(fn, repeat)
+    out["contactnet"] = _median_times(fn, repeat)
     try:
         import freud
     except ImportError:
@@ -143,7 +147,7 @@ def case_steinhardt(n, repeat):
             return st.particle_order
 
         qf = run()
-        out[key], _ = _median_time(run, repeat)
+        out[key] = _median_times(run, repeat)
     out["max_abs_diff_vs_freud"] = float(np.max(np.abs(np.asarray(qf, float) - q6)))
     out["freud_version"] = freud.__version__
     out["peak_mb"] = _peak_mb()
@@ -164,8 +168,8 @@ def case_correlation(n, frames, repeat, method):
         return fab.stress_correlation_from_arrays(pos[:k], values[:k], boxes[:k], n_r=50, method=method)
 
     fn(1)
-    t, _ = _median_time(fn, repeat)
-    return {"n": n, "frames": frames, "method": method, "seconds": t, "per_frame": t / frames,
+    t, cpu = _median_times(fn, repeat)
+    return {"n": n, "frames": frames, "method": method, "seconds": t, "cpu": cpu, "per_frame": cpu / frames,
             "peak_mb": _peak_mb()}
 
 
@@ -203,24 +207,25 @@ def main(argv=None) -> int:
           f"python {platform.python_version()}; medians of {rep} runs after JIT warm-up")
     snap = run_case(["--case", "snapshot", "--n", str(n_snap), "--repeat", rep])
     print(f"\n2D snapshot: N = {snap['n']}, N_c = {snap['n_contacts']} (peak RSS {snap['peak_mb']:.0f} MB)")
-    print("| quantity | seconds |\n| --- | --- |")
+    print("| quantity | wall s | CPU s |\n| --- | --- | --- |")
     for name, t in snap["rows"].items():
-        print(f"| {name} | {t if isinstance(t, str) else f'{t:.3f}'} |")
+        print(f"| {name} | {t} | |" if isinstance(t, str) else f"| {name} | {t[0]:.3f} | {t[1]:.3f} |")
     q = run_case(["--case", "steinhardt", "--n", str(n_q), "--repeat", rep])
-    print(f"\nSteinhardt q6, jittered fcc, N = {q['n']}, cutoff 1.4 d (peak RSS {q['peak_mb']:.0f} MB)")
-    print("| code | seconds |\n| --- | --- |")
+    print(f"\nSteinhardt q6, jittered fcc, N = {q['n']}, cutoff 1.2 d, 12 neighbours (peak RSS {q['peak_mb']:.0f} MB)")
+    print("| code | wall s | CPU s |\n| --- | --- | --- |")
     for key in ("contactnet", "freud_1thread", "freud_all_threads"):
         if key in q:
             v = q[key]
-            print(f"| {key} | {v if isinstance(v, str) else f'{v:.3f}'} |")
+            print(f"| {key} | {v} | |" if isinstance(v, str) else f"| {key} | {v[0]:.3f} | {v[1]:.3f} |")
     if "max_abs_diff_vs_freud" in q:
         print(f"max |q6 - q6_freud| = {q['max_abs_diff_vs_freud']:.2e} (freud {q['freud_version']}, float32)")
     print(f"\nStress correlation S(r) (seed 001 eq 3), N = {n_corr}, r_max = L/2, 50 bins")
-    print("| method | frames | seconds | s / frame | 1000 frames | peak RSS |\n| --- | --- | --- | --- | --- | --- |")
+    print("| method | frames | wall s | CPU s | CPU s / frame | 1000 frames | peak RSS |\n"
+          "| --- | --- | --- | --- | --- | --- | --- |")
     for method, nf in (("direct", frames), ("fft", 20 * frames)):
         c = run_case(["--case", "correlation", "--n", str(n_corr), "--frames", str(nf), "--repeat", "3",
                       "--method", method])
-        print(f"| {method} | {nf} | {c['seconds']:.2f} | {c['per_frame']:.4f} | "
+        print(f"| {method} | {nf} | {c['seconds']:.2f} | {c['cpu']:.2f} | {c['per_frame']:.4f} | "
               f"{1000 * c['per_frame'] / 60:.1f} min | {c['peak_mb']:.0f} MB |")
     return 0
 

@@ -549,6 +549,53 @@ def layer_pair_sums(positions, frac, cell, periodic, n_cells, values, band, x_ma
 # bond-orientational order
 # ----------------------------------------------------------------------
 @njit
+def directed_csr(n, i, j, branch, count, d, indptr, indices, vectors):
+    """Both directions of ``count`` unordered pairs as CSR rows, each row sorted by neighbour.
+
+    Row ``p`` holds ``q`` with vector ``branch`` for ``(p, q) = (i, j)`` and
+    ``-branch`` for ``(p, q) = (j, i)``.  ``indptr`` (n + 1,), ``indices``
+    (2 count,), ``vectors`` (2 count, d) are overwritten.  Counting sort by
+    row, then insertion sort inside each (short) row: O(count * row length).
+    """
+    for p in range(n + 1):
+        indptr[p] = 0
+    for c in range(count):
+        indptr[i[c] + 1] += 1
+        indptr[j[c] + 1] += 1
+    for p in range(n):
+        indptr[p + 1] += indptr[p]
+    fill = indptr[:-1].copy()
+    for c in range(count):
+        p = i[c]
+        q = j[c]
+        k = fill[p]
+        indices[k] = q
+        for a in range(d):
+            vectors[k, a] = branch[c, a]
+        fill[p] += 1
+        k = fill[q]
+        indices[k] = p
+        for a in range(d):
+            vectors[k, a] = -branch[c, a]
+        fill[q] += 1
+    tmp = np.empty(d)
+    for p in range(n):
+        for k in range(indptr[p] + 1, indptr[p + 1]):
+            key = indices[k]
+            for a in range(d):
+                tmp[a] = vectors[k, a]
+            m = k - 1
+            while m >= indptr[p] and indices[m] > key:
+                indices[m + 1] = indices[m]
+                for a in range(d):
+                    vectors[m + 1, a] = vectors[m, a]
+                m -= 1
+            indices[m + 1] = key
+            for a in range(d):
+                vectors[m + 1, a] = tmp[a]
+
+
+@njit
 def _legendre_normalised(l, x, out):
     """Fully normalised associated Legendre functions ``P~_l^m(x)``, m = 0..l.
 
@@ -678,7 +725,11 @@ def shell_average(indptr, indices, values, out):
 
 @njit
 def psi_k(indptr, bvec, k, out_re, out_im):
-    """2D bond order ``psi_k(i) = (1/N_b) sum_j exp(i k theta_ij)``; NaN without neighbours."""
+    """2D bond order ``psi_k(i) = (1/N_b) sum_j exp(i k theta_ij)``; NaN without neighbours.
+
+    ``exp(i k theta) = ((x + i y) / r)^k`` by repeated complex
+    multiplication (no trigonometric calls); ``k`` is a positive integer.
+    """
     n = indptr.shape[0] - 1
     for i in range(n):
         start = indptr[i]
@@ -690,8 +741,20 @@ def psi_k(indptr, bvec, k, out_re, out_im):
         sr = 0.0
         si = 0.0
         for b in range(start, stop):
-            th = np.arctan2(bvec[b, 1], bvec[b, 0])
-            sr += np.cos(k * th)
-            si += np.sin(k * th)
+            x = bvec[b, 0]
+            y = bvec[b, 1]
+            r = np.sqrt(x * x + y * y)
+            if r == 0.0:
+                continue
+            ur = x / r
+            ui = y / r
+            pr = 1.0
+            pi = 0.0
+            for _ in range(k):
+                t = pr * ur - pi * ui
+                pi = pr * ui + pi * ur
+                pr = t
+            sr += pr
+            si += pi
         out_re[i] = sr / (stop - start)
         out_im[i] = si / (stop - start)

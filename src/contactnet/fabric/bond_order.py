@@ -68,7 +68,8 @@ def neighbour_list(snapshot, cutoff: float | None = None) -> NeighbourList:
 
     Notes
     -----
-    Cell list: O(N rho cutoff^d) time and memory.
+    Cell list: O(N rho cutoff^d) time and memory; rows filled by a counting
+    sort (no global sort).
     """
     snapshot = check_snapshot(snapshot, "neighbour_list")
     cutoff = _default_cutoff(snapshot) if cutoff is None else check_scalar(cutoff, "cutoff", positive=True)
@@ -82,15 +83,12 @@ def neighbour_list(snapshot, cutoff: float | None = None) -> NeighbourList:
         if count <= capacity:
             break
         capacity = int(count)
-    i, j, b = i[:count], j[:count], b[:count, :box.dim]
-    src = np.concatenate([i, j])
-    dst = np.concatenate([j, i])
-    vec = np.concatenate([b, -b])
-    order = np.lexsort((dst, src))
-    src, dst, vec = src[order], dst[order], vec[order]
-    indptr = np.zeros(n + 1, np.int64)
-    np.cumsum(np.bincount(src, minlength=n), out=indptr[1:])
-    return NeighbourList(indptr, np.ascontiguousarray(dst), np.ascontiguousarray(vec))
+    d = box.dim
+    indptr = np.empty(n + 1, np.int64)
+    indices = np.empty(2 * count, np.int64)
+    vectors = np.empty((2 * count, d))
+    _kernels.directed_csr(n, i, j, b, count, d, indptr, indices, vectors)
+    return NeighbourList(indptr, indices, vectors)
 
 
 @dataclass(frozen=True)
@@ -337,5 +335,5 @@ def hexatic(snapshot, cutoff: float | None = None, k: int = 6) -> np.ndarray:
     n = snapshot.n_particles
     re = np.empty(n)
     im = np.empty(n)
-    _kernels.psi_k(nl.indptr, nl.vectors, float(int(k)), re, im)
+    _kernels.psi_k(nl.indptr, nl.vectors, int(k), re, im)
     return re + 1j * im
