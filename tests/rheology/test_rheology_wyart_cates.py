@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from contactnet.errors import ValidationError
 from contactnet.rheology import CallableFraction, ExponentialFraction, Regime, WyartCates
@@ -157,3 +159,17 @@ def test_validation_errors():
         wc.critical_point(method="newton")
     with pytest.raises(ValidationError, match="window"):
         wc.susceptibility_fit(window=(1e-3, 1e-5))
+
+
+@settings(max_examples=15, deadline=None)
+@given(alpha_0=st.floats(0.1, 1.0), ratio=st.floats(1.0, 4.0), phi_j0=st.floats(0.6, 0.7),
+       gap=st.floats(0.03, 0.1), sigma_star=st.floats(0.1, 10.0))
+def test_fold_and_bisection_agree_for_random_parameters(alpha_0, ratio, phi_j0, gap, sigma_star):
+    wc = WyartCates(alpha_0, alpha_0 * ratio, phi_j0, phi_j0 - gap, sigma_star)
+    fold = wc.critical_point()
+    bis = wc.critical_point(tol=1e-10, method="bisection")
+    assert abs(fold.phi_c - bis.phi_c) < 1e-8
+    assert fold.phi_c < wc.phi_jmu
+    assert abs(wc.log_slope(fold.phi_c, fold.sigma_c)) < 1e-9
+    assert wc.fixed_points(fold.phi_c - 1e-4).size == 0
+    assert wc.fixed_points(fold.phi_c + 1e-4).size == 2
