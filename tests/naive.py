@@ -208,7 +208,7 @@ def _rotate(vec, angle):
     return np.array([c * vec[0] - s * vec[1], s * vec[0] + c * vec[1]])
 
 
-def body_bar_matrix(positions, i, j, multiplicity, seed=0, offset=0.3, turn=0.5):
+def body_bar_matrix(positions, i, j, multiplicity, seed=0, offset=0.3, turn=0.5, branch=None):
     """Constraint matrix of frictional disks made generic (SPEC.md section 2, the rank oracle).
 
     Columns ``(vx, vy, omega)`` per disk.  A contact of multiplicity 2
@@ -218,23 +218,26 @@ def body_bar_matrix(positions, i, j, multiplicity, seed=0, offset=0.3, turn=0.5)
     framework generic each row gets its own contact point, moved off the line
     of centres by up to ``offset`` times the centre distance, and its own
     direction, turned by a random angle of up to ``turn`` radians.  Open
-    boundaries: ``positions`` are used as they are.
+    boundaries: ``positions`` are used as they are; on a periodic box pass
+    the minimum-image ``branch`` vectors (r_j - r_i) so that each row only
+    sees the two disks' relative geometry.
     """
     rng = np.random.default_rng(seed)
     positions = np.asarray(positions, float)
     rows = []
-    for a, b, m in zip(i, j, multiplicity):
-        ra, rb = positions[a], positions[b]
-        branch = rb - ra
-        dist = math.sqrt(branch @ branch)
-        normal = branch / dist
+    for e, (a, b, m) in enumerate(zip(i, j, multiplicity)):
+        ra = positions[a]
+        bvec = positions[b] - ra if branch is None else np.asarray(branch[e], float)
+        rb = ra + bvec
+        dist = math.sqrt(bvec @ bvec)
+        normal = bvec / dist
         tangent = np.array([-normal[1], normal[0]])
         for direction in [normal, tangent][:m]:
-            point = ra + 0.5 * branch + offset * dist * rng.uniform(-1, 1, 2)
+            point = ra + 0.5 * bvec + offset * dist * rng.uniform(-1, 1, 2)
             d = _rotate(direction, rng.uniform(-turn, turn))
             row = np.zeros(3 * len(positions))
-            for node, sign in ((a, 1.0), (b, -1.0)):
-                q = point - positions[node]
+            for node, centre, sign in ((a, ra, 1.0), (b, rb, -1.0)):
+                q = point - centre
                 row[3 * node: 3 * node + 2] += sign * d
                 row[3 * node + 2] += sign * (q[0] * d[1] - q[1] * d[0])
             rows.append(row)

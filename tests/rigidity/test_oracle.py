@@ -116,3 +116,21 @@ def test_oracle_on_networks_with_clusters(seed):
     for cl in range(r.n_clusters):
         members = [q for q in range(s.n_particles) if cl in r.particle_clusters.of(q)]
         assert naive.moves_rigidly_body(null, s.positions, members)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_periodic_rank_is_one_higher_when_a_cluster_wraps(seed):
+    """SPEC.md section 2: on a torus a wrapping rigid cluster cannot rotate; the clusters still agree."""
+    from contactnet.generators import jittered_lattice_network
+
+    s = jittered_lattice_network(64, [0.3, 0.6, 1.0][seed % 3], seed=seed)
+    r = rigid_clusters(s)
+    c = s.contacts
+    mat = naive.body_bar_matrix(s.positions, c.i, c.j, r.multiplicity, seed=seed, branch=s.branch_vectors())
+    rank, null = naive.numerical_rank_and_null(mat, 3 * s.n_particles)
+    n_wrapping = int(r.wraps.any(axis=1).sum())
+    assert n_wrapping <= 1
+    assert rank == r.n_independent + n_wrapping
+    for cl in range(r.n_clusters):
+        members = [q for q in range(s.n_particles) if cl in r.particle_clusters.of(q)]
+        assert np.ptp(null[3 * np.asarray(members) + 2], axis=0).max() < 1e-7   # one common rotation rate
