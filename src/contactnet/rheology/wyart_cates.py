@@ -188,17 +188,25 @@ class WyartCates:
     """
 
     def __init__(self, alpha_0, alpha_mu, phi_j0, phi_jmu, sigma_star, f=None):
-        self.alpha_0 = check_scalar(alpha_0, "alpha_0", positive=True)
-        self.alpha_mu = check_scalar(alpha_mu, "alpha_mu", positive=True)
-        self.phi_j0 = check_scalar(phi_j0, "phi_j0", positive=True)
-        self.phi_jmu = check_scalar(phi_jmu, "phi_jmu", positive=True)
-        self.sigma_star = check_scalar(sigma_star, "sigma_star", positive=True)
-        if not self.phi_jmu < self.phi_j0:
+        self._alpha_0 = check_scalar(alpha_0, "alpha_0", positive=True)
+        self._alpha_mu = check_scalar(alpha_mu, "alpha_mu", positive=True)
+        self._phi_j0 = check_scalar(phi_j0, "phi_j0", positive=True)
+        self._phi_jmu = check_scalar(phi_jmu, "phi_jmu", positive=True)
+        self._sigma_star = check_scalar(sigma_star, "sigma_star", positive=True)
+        if not self._phi_jmu < self._phi_j0:
             raise ValidationError(
-                f"'phi_jmu' ({self.phi_jmu}) must be below 'phi_j0' ({self.phi_j0}): friction lowers the jamming fraction",
-                name="phi_jmu")
-        self.f = as_fraction(f, self.sigma_star)
+                f"'phi_jmu' ({self._phi_jmu}) must be below 'phi_j0' ({self._phi_j0}): friction lowers the jamming "
+                "fraction", name="phi_jmu")
+        self._f = as_fraction(f, self._sigma_star)
         self._critical = None
+
+    # parameters are read-only: the critical point is cached
+    alpha_0 = property(lambda self: self._alpha_0, doc="Frictionless prefactor alpha_0.")
+    alpha_mu = property(lambda self: self._alpha_mu, doc="Frictional prefactor alpha_mu.")
+    phi_j0 = property(lambda self: self._phi_j0, doc="Frictionless jamming fraction phi_J^0.")
+    phi_jmu = property(lambda self: self._phi_jmu, doc="Frictional jamming fraction phi_J^mu.")
+    sigma_star = property(lambda self: self._sigma_star, doc="Onset stress sigma*.")
+    f = property(lambda self: self._f, doc="Fraction of frictional contacts f(sigma) (callable).")
 
     def __repr__(self):
         return (f"WyartCates(alpha_0={self.alpha_0}, alpha_mu={self.alpha_mu}, phi_j0={self.phi_j0}, "
