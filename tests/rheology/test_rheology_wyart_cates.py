@@ -173,3 +173,13 @@ def test_fold_and_bisection_agree_for_random_parameters(alpha_0, ratio, phi_j0, 
     assert abs(wc.log_slope(fold.phi_c, fold.sigma_c)) < 1e-9
     assert wc.fixed_points(fold.phi_c - 1e-4).size == 0
     assert wc.fixed_points(fold.phi_c + 1e-4).size == 2
+
+
+def test_no_critical_point_when_friction_thickens_at_every_phi():
+    from contactnet.errors import ContactnetError
+
+    # alpha_mu >> alpha_0: the rate decreases with stress near sigma* whatever phi is
+    wc = WyartCates(0.01, 10.0, 0.647, 0.58, 1.0)
+    assert np.all(wc.log_slope(0.1, np.array([0.4, 0.5, 0.6])) < 0)
+    with pytest.raises(ContactnetError, match="every phi"):
+        wc.critical_point()
