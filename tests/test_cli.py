@@ -84,7 +84,8 @@ def test_console_script_with_two_workers_and_errors(tmp_path, analyzed):
             np.testing.assert_array_equal(a["analysis"][k][...], b["analysis"][k][...], err_msg=k)
     # a bad column map: one line on stderr, exit 1, no traceback
     bad = subprocess.run(_script() + ["analyze", ATOMS, "--contacts", PAIRS, "--columns", "i=nope", "-o",
-                                      str(tmp_path / "x.h5")], capture_output=True, text=True, env=env, timeout=300)
+                                      str(tmp_path / "x.h5"), "--workers", "1"], capture_output=True, text=True,
+                         env=env, timeout=300)
     assert bad.returncode == 1
     assert bad.stderr.startswith("contactnet: error:") and "Traceback" not in bad.stderr
     assert len(bad.stderr.strip().splitlines()) == 1

@@ -14,8 +14,11 @@ from contactnet.workflows.figures import figure_from_file, jamming_onsets, repor
 pytest.importorskip("matplotlib")
 
 
-@pytest.fixture
-def analysed_store(store_path):
+@pytest.fixture(scope="module")
+def analysed_store(tmp_path_factory):
+    from conftest import write_store
+
+    store_path = write_store(tmp_path_factory.mktemp("fig") / "run.h5")
     result = analyze_inputs(expand_inputs([str(store_path)]))
     write_table(store_path, result.columns, sources=result.sources)
     return store_path

@@ -19,6 +19,7 @@ _LABELS = {
     "z_mean": r"$\langle Z\rangle$",
     "anisotropy": r"$A$",
     "pressure": r"$\Pi$",
+    "largest_fraction": r"$p$",
 }
 
 
