@@ -1,9 +1,9 @@
-"""Batch analysis of many inputs: plan small tasks, run them anywhere, gather one table.
+"""Batch analysis of many inputs: plan small tasks, run them anywhere, gather one table::
 
->>> from contactnet.workflows import expand_inputs, analyze_inputs     # doctest: +SKIP
->>> specs = expand_inputs(["run/dump.*.gz"], contacts=["run/pairs.*.gz"], columns="i=c_p[1],...", mu=1.0)
->>> result = analyze_inputs(specs, AnalysisOptions(mu=1.0), executor=Executor(workers=4))
->>> result.columns["m_rig"]                                           # one entry per frame
+    from contactnet.workflows import AnalysisOptions, Executor, analyze_inputs, expand_inputs
+    specs = expand_inputs(["run/dump.*.gz"], contacts=["run/pairs.*.gz"], columns="i=c_p[1],...", mu=1.0)
+    result = analyze_inputs(specs, AnalysisOptions(mu=1.0), executor=Executor(workers=4))
+    result.columns["m_rig"]                     # one entry per frame, sorted by (file, frame)
 
 Memory: a task is one input file (or an interleaved share of its frames),
 read one frame at a time by the worker that runs it; only the rows (a few
