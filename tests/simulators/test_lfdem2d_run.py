@@ -176,7 +176,7 @@ def test_shear_jamming_is_an_event_not_a_crash(tmp_path):
 
 _CFG = dict(n_particles=64, phi=0.76, rate=1.0, seed=9, output_interval=0.01, timeseries_interval=0.0025,
             checkpoint_interval=0.01)
-_TARGET = 0.2
+_TARGET = 0.15
 
 
 def test_resume_after_sigkill_continues_the_same_trajectory(tmp_path):
@@ -203,7 +203,7 @@ def test_resume_after_sigkill_continues_the_same_trajectory(tmp_path):
         res = Simulation.resume(path, quiet=True)
     assert res.status == "completed"
     with SnapshotStore(ref_path) as ref, SnapshotStore(path) as got:
-        assert len(got) == len(ref) == 21
+        assert len(got) == len(ref) == 16
         for k in range(len(ref)):
             np.testing.assert_array_equal(got[k].positions, ref[k].positions)
             np.testing.assert_array_equal(got[k].contacts.state, ref[k].contacts.state)

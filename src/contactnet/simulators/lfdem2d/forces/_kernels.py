@@ -167,6 +167,10 @@ def contact_forces(normals, gaps, abar, a_i, a_j, stretch, in_contact, kn, kt, m
             scale = np.sqrt(s2 / p2)
             px *= scale
             py *= scale
+            # a second projection removes the rounding error the rescaling amplified
+            dot = px * nx + py * ny
+            px -= dot * nx
+            py -= dot * ny
         fx = kt * ab * px
         fy = kt * ab * py
         fmag = np.sqrt(fx * fx + fy * fy)
