@@ -225,12 +225,16 @@ def build_parser() -> argparse.ArgumentParser:
               flow         flow curves of a sweep's flow_curve.h5 with the Wyart-Cates fit
               correlation  S(r) and the susceptibility over the frames of a store"""),
         epilog=_examples("contactnet plot snapshot run.h5 --frame -1 -o snap.png",
+                         "contactnet plot rose run.h5 --frames 20: --bins 36 -o rose.png",
                          "contactnet plot mrig out.h5 -o pmrig.png",
                          "contactnet plot flow sweep/flow_curve.h5 -o flow.png"))
     p.add_argument("kind", choices=("snapshot", "rose", "mrig", "timeseries", "flow", "correlation"))
     p.add_argument("input", help="input file")
     p.add_argument("-o", "--output", default=None, help="image file (png, pdf, svg); default KIND.png")
     p.add_argument("--frame", type=int, default=-1, help="frame to draw (snapshot, rose); negative from the end")
+    p.add_argument("--frames", default=None, metavar="START:STOP:STEP",
+                   help="rose: pool g(theta) over these frames; correlation: frames used (default all)")
+    p.add_argument("--bins", type=int, default=36, help="angular bins of the rose diagram")
     p.add_argument("--contacts", default=None, help="LAMMPS contact file for snapshot/rose")
     p.add_argument("--columns", default=None, help="LAMMPS column map (see 'analyze --help')")
     p.add_argument("--mu", type=_float_or_inf, default=None)
@@ -405,8 +409,11 @@ def _cmd_plot(args):
     from .workflows.figures import figure_from_file
 
     out = Path(args.output or f"{args.kind}.png")
-    fig = figure_from_file(args.kind, args.input, frame=args.frame, contacts=args.contacts, columns=args.columns,
-                           mu=args.mu, dpi=args.dpi)
+    from .workflows import parse_frames
+
+    fig = figure_from_file(args.kind, args.input, frame=args.frame,
+                           frames=None if args.frames is None else parse_frames(args.frames), bins=args.bins,
+                           contacts=args.contacts, columns=args.columns, mu=args.mu, dpi=args.dpi)
     plotting.save_figure(fig, out)
     _say(args, f"{args.kind}: {out}")
     return 0

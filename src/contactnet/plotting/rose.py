@@ -71,10 +71,14 @@ def plot_rose(theta, g, *, ax=None, size=(3.2, 3.2), dpi=100, title=None, unifor
         if uniform:
             t = np.linspace(0, 2 * np.pi, 181)
             ax.plot(t, np.ones_like(t), color="0.5", lw=0.6, ls="--")
+        from matplotlib.ticker import MaxNLocator
+
         ax.set_rlabel_position(22.5)
         ax.set_ylim(0, None)
+        ax.yaxis.set_major_locator(MaxNLocator(4))
         if any(curves):
-            ax.legend(loc="upper right", bbox_to_anchor=(1.15, 1.12), frameon=False)
+            ax.legend(loc="upper left", bbox_to_anchor=(0.92, 1.12), frameon=False, handlelength=1.2)
         if title:
-            ax.set_title(title, pad=10)
+            ax.set_title(title, pad=12)
+            fig.subplots_adjust(top=0.82, bottom=0.08)
     return fig

@@ -16,7 +16,7 @@ from .sources import detect_kind, read_frame
 from .table import read_table
 
 __all__ = ["FIGURE_KINDS", "figure_from_file", "report_from_file", "snapshot_figure", "jamming_onsets",
-           "fit_flow_curve"]
+           "fit_flow_curve", "mean_angular_distribution"]
 
 FIGURE_KINDS = ("snapshot", "rose", "mrig", "timeseries", "flow", "correlation")
 
@@ -108,7 +108,41 @@ def _correlation_figure(path, dpi, frames=None):
                                    title=f"susceptibility {corr.susceptibility:.4g}", dpi=dpi)
 
 
-def figure_from_file(kind: str, path, *, frame: int = -1, contacts=None, columns=None, mu=None, dpi=120):
+def mean_angular_distribution(snapshots, n_bins: int = 36):
+    """g(theta) per species pair pooled over frames (counts summed, then normalised by the mean bin count).
+
+    Parameters
+    ----------
+    snapshots : iterable of Snapshot
+        Consumed one at a time; frames without contacts are skipped.
+    n_bins : int
+
+    Returns
+    -------
+    edges : numpy.ndarray, shape (n_bins + 1,)
+    values : dict of str to numpy.ndarray, shape (n_bins,)
+        ``"all"`` and each species pair present (NaN-free classes only).
+    n_frames : int
+    """
+    from ..fabric import angular_distribution
+
+    counts, edges, n = {}, None, 0
+    for snap in snapshots:
+        if snap.contacts is None or not len(snap.contacts):
+            continue
+        ang = angular_distribution(snap, n_bins=n_bins)
+        edges = ang.edges
+        for key, c in ang.counts.items():
+            counts[key] = counts.get(key, 0) + np.asarray(c, dtype=float)
+        n += 1
+    if edges is None:
+        raise ConfigError("no frame with contacts to compute g(theta) from")
+    values = {k: c / c.mean() for k, c in counts.items() if c.sum() > 0}
+    return edges, values, n
+
+
+def figure_from_file(kind: str, path, *, frame: int = -1, frames=None, bins: int = 36, contacts=None, columns=None,
+                     mu=None, dpi=120):
     """The figure of one kind for one file.
 
     Parameters
@@ -120,6 +154,11 @@ def figure_from_file(kind: str, path, *, frame: int = -1, contacts=None, columns
     path : str or Path
     frame : int
         Frame for ``snapshot`` and ``rose`` (negative from the end).
+    frames : FrameSelection, optional
+        ``rose``: pool g(theta) over these frames instead of one;
+        ``correlation``: the frames used (default all).
+    bins : int
+        Angular bins of the rose diagram.
     contacts, columns, mu
         LAMMPS contact file, column map and friction coefficient.
     dpi : int
@@ -135,16 +174,23 @@ def figure_from_file(kind: str, path, *, frame: int = -1, contacts=None, columns
     """
     if kind not in FIGURE_KINDS:
         raise ConfigError(f"unknown figure kind {kind!r}; choose from {', '.join(FIGURE_KINDS)}")
-    if kind in ("snapshot", "rose"):
+    if kind == "snapshot" or (kind == "rose" and frames is None):
         snap, _ = read_frame(path, frame, contacts=contacts, columns=columns, mu=mu)
         if kind == "snapshot":
             return snapshot_figure(snap, mu=mu, dpi=dpi, title=f"{Path(path).name}, frame {frame}")
-        from ..fabric import angular_distribution
+        snaps, title = [snap], f"g(θ), frame {frame}"
+    if kind == "rose":
         from ..plotting import plot_rose
+        from .sources import expand_inputs, iter_frames
 
-        ang = angular_distribution(snap)
-        pairs = {k: v for k, v in ang.values.items() if k != "all" and np.isfinite(v).all()}
-        return plot_rose(ang.edges, pairs or {"all": ang.values["all"]}, dpi=dpi)
+        if frames is not None:
+            spec = expand_inputs([path], contacts=[contacts] if contacts else None, columns=columns, mu=mu)[0]
+            snaps = (snap for _, snap, _ in iter_frames(spec, frames))
+        edges, values, n = mean_angular_distribution(snaps, bins)
+        if frames is not None:
+            title = f"g(θ) over {n} frames"
+        pairs = {k: v for k, v in values.items() if k != "all"}
+        return plot_rose(edges, pairs or {"all": values["all"]}, dpi=dpi, title=title)
     if kind == "mrig":
         from ..plotting import plot_m_rig_distribution
 
@@ -158,7 +204,7 @@ def figure_from_file(kind: str, path, *, frame: int = -1, contacts=None, columns
         return _series_figure(cols, dpi)
     if kind == "flow":
         return _flow_figure(path, dpi)
-    return _correlation_figure(path, dpi)
+    return _correlation_figure(path, dpi, frames)
 
 
 def report_from_file(table_path, out_path=None, *, snapshot=None, mu=None):
@@ -187,12 +233,16 @@ def report_from_file(table_path, out_path=None, *, snapshot=None, mu=None):
         frame_src = table_path
     snap = rig = ang = None
     if frame_src is not None:
+        from .sources import expand_inputs, iter_frames
+
         snap, _ = read_frame(frame_src, -1)
         if snap.contacts is not None and len(snap.contacts):
-            from ..fabric import angular_distribution
-
             rig = rigid_clusters(snap, mu=mu)
-            ang = angular_distribution(snap)
+            spec = expand_inputs([frame_src])[0]
+            try:
+                ang = mean_angular_distribution(s for _, s, _ in iter_frames(spec))
+            except ConfigError:
+                ang = None
     return write_report(table_path, out_path, snapshot=snap, rigidity=rig, angular=ang)
 
 

@@ -47,8 +47,9 @@ def report_figures(columns: dict, snapshot=None, rigidity=None, angular=None) ->
         A frame to draw (with ``rigidity``, its rigid clusters).
     rigidity : object, optional
         ``contactnet.rigidity.rigid_clusters(snapshot)``.
-    angular : AngularDistribution, optional
-        ``contactnet.fabric.angular_distribution(snapshot)`` for the rose diagram.
+    angular : tuple, optional
+        ``(edges, values, n_frames)`` of g(theta), as
+        :func:`contactnet.workflows.figures.mean_angular_distribution` returns.
 
     Returns
     -------
@@ -70,8 +71,9 @@ def report_figures(columns: dict, snapshot=None, rigidity=None, angular=None) ->
         events = jamming_onsets(x, columns["rate"]) if "rate" in columns else ()
         figs["Time series"] = plot_time_series(x, {k: columns[k] for k in names}, events=events, xlabel=xname)
     if angular is not None:
-        pairs = {k: v for k, v in angular.values.items() if k != "all" and np.isfinite(v).all()}
-        figs["Angular contact distribution g(θ)"] = plot_rose(angular.edges, pairs or {"all": angular.values["all"]})
+        edges, values, n_frames = angular
+        pairs = {k: v for k, v in values.items() if k != "all" and np.isfinite(v).all()}
+        figs[f"Angular contact distribution g(θ), {n_frames} frame(s)"] = plot_rose(edges, pairs or {"all": values["all"]})
     return figs
 
 
