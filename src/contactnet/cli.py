@@ -192,7 +192,9 @@ def build_parser() -> argparse.ArgumentParser:
         description=textwrap.dedent("""\
             Run one simulation per (phi, stress) pair, each a task (local processes or a Dask cluster),
             analyse each run, and gather one flow-curve table (phi, stress, eta_r, rate, f_rig, Z_net, ...)
-            into OUTDIR/flow_curve.csv and OUTDIR/flow_curve.h5.  Finished runs are skipped on re-run."""),
+            into OUTDIR/flow_curve.csv and OUTDIR/flow_curve.h5.  Finished runs are skipped on re-run and an
+            interrupted run resumes from its checkpoint.  With --scheduler, OUTDIR must be on a filesystem
+            that the Dask workers share (each worker writes its own run's store there)."""),
         epilog=_examples("contactnet sweep --phi 0.74,0.76,0.78 --stress log:1:100:5 --n 200 --strain 4 "
                          "--outdir sweep/ --workers 2",
                          "contactnet sweep --phi 0.70:0.78:0.02 --stress 10,100 --outdir s/ "
