@@ -14,7 +14,7 @@ import sys
 import textwrap
 from pathlib import Path
 
-from .errors import ConfigError, ContactnetError
+from .errors import ContactnetError
 
 __all__ = ["main", "build_parser"]
 
