@@ -78,8 +78,10 @@ class RecordingFile(io.RawIOBase):
 
 def expected_frames():
     rng = np.random.default_rng(11)
-    frames = [random_snapshot(rng, 30, 2, optional=False), random_snapshot(rng, 60, 2, optional=True),
+    frames = [random_snapshot(rng, 30, 2, optional=False), random_snapshot(rng, 60, 2, optional=False),
               random_snapshot(rng, 40, 2, optional=False)]
+    frames[1] = frames[1].replace(velocities=rng.normal(size=(60, 2)), time=1.5,
+                                  stresslets={"contact": rng.normal(size=(60, 2, 2))})
     frames[2] = frames[2].replace(properties={"new": np.arange(40, dtype=np.int8)})   # a field that appears late
     return frames
 
@@ -90,8 +92,10 @@ def apply(images: dict, op):
         images[op[2]] = bytearray(images[op[1]])
     elif kind == "replace":
         images[op[2]] = images.pop(op[1])
-    elif kind == "truncate":
-        del images[op[1]][op[2]:]
+    elif kind == "truncate":          # HDF5 also "truncates" a file to a larger size
+        image, size = images[op[1]], op[2]
+        del image[size:]
+        image.extend(b"\0" * (size - len(image)))
     else:
         _, name, off, data = op
         image = images[name]

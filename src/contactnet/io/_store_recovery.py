@@ -118,7 +118,9 @@ class PatchedSuperblockFile(io.RawIOBase):
     The bytes on disk are never changed: reads of the superblock region are
     served from a patched copy (consistency flags cleared, end-of-file address
     raised to the physical size so that objects written after the last flush
-    stay addressable).  Pass it to ``h5py.File(obj, "r")``.
+    stay addressable), and the file reads as zeros up to the end-of-file
+    address when it is shorter (HDF5 allocates whole pages and extends the
+    file only when it closes it).  Pass it to ``h5py.File(obj, "r")``.
     """
 
     def __init__(self, path):
@@ -127,6 +129,13 @@ class PatchedSuperblockFile(io.RawIOBase):
         head = self._f.read(4096)
         size = os.fstat(self._f.fileno()).st_size
         self._patch = patched_superblock(head, size, path)
+        info = superblock_info(self._patch, path)
+        eoa = size
+        if info["eof_offset"] is not None:
+            pos, o = info["eof_offset"], info["offset_size"]
+            eoa = int.from_bytes(self._patch[pos:pos + o], "little")
+        self._physical = size
+        self._size = max(size, eoa)
         self._pos = 0
 
     def readable(self):
@@ -136,21 +145,31 @@ class PatchedSuperblockFile(io.RawIOBase):
         return True
 
     def seek(self, pos, whence=0):
-        self._pos = self._f.seek(pos, whence)
+        if whence == 0:
+            self._pos = pos
+        elif whence == 1:
+            self._pos += pos
+        else:
+            self._pos = self._size + pos
         return self._pos
 
     def tell(self):
         return self._pos
 
     def readinto(self, b):
-        self._f.seek(self._pos)
-        n = self._f.readinto(b)
-        if n and self._pos < len(self._patch):
-            end = min(len(self._patch), self._pos + n)
-            mv = memoryview(b)
+        mv = memoryview(b).cast("B")
+        want = min(len(mv), max(0, self._size - self._pos))
+        n = 0
+        if self._pos < self._physical:
+            self._f.seek(self._pos)
+            n = self._f.readinto(mv[:min(want, self._physical - self._pos)]) or 0
+        if n < want:
+            mv[n:want] = bytes(want - n)
+        if self._pos < len(self._patch):
+            end = min(len(self._patch), self._pos + want)
             mv[: end - self._pos] = self._patch[self._pos:end]
-        self._pos += n or 0
-        return n
+        self._pos += want
+        return want
 
     def close(self):
         if not self.closed:

@@ -405,12 +405,9 @@ class SnapshotStore:
             raise FormatError("the store is open for writing by another process; close the writer first",
                               self.path)
         try:
-            if marker == "stale" and not flags:
-                # killed during HDF5's close: the flag is already cleared, the rest may not be written
-                self._file = h5py.File(self.path, "r")
-                self.recovered = True
-            elif flags:
-                self._check_not_live()
+            if marker == "stale" or flags:
+                if marker != "stale":
+                    self._check_not_live()
                 # The last writer was killed: read through a superblock overlay.
                 self._overlay = PatchedSuperblockFile(self.path)
                 self._file = h5py.File(self._overlay, "r")
