@@ -19,7 +19,6 @@ import warnings
 
 import h5py
 import numpy as np
-import pytest
 
 from contactnet.errors import TruncatedFileWarning
 from contactnet.io import SnapshotStore

@@ -189,7 +189,6 @@ class _Parser:
     def _read_header(self):
         in_columns = False
         while True:
-            pos_line = self.lineno
             line = self._readline()
             if not line:
                 break
@@ -227,7 +226,6 @@ class _Parser:
             raise FormatError(f"unrecognised header line {s!r} in the {self.kind} file (expected '# LF_DEM "
                               f"version', '# np', '# VF', '# Lx', '# Ly', '# Lz', '# flow_type', '# data in ... "
                               f"units.' or '#N: description')", self.path, self.lineno)
-            _ = pos_line
         if self.columns.ncols == 0:
             raise FormatError(f"no column descriptions ('#1: ...') in the {self.kind} file header", self.path,
                               self.lineno or 1)

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import os
 import xml.etree.ElementTree as ET
-from typing import Callable, Iterable
+from typing import Iterable
 
 import numpy as np
 
