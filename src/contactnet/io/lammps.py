@@ -32,7 +32,7 @@ def _rows_line(frame, rows):
     return frame.first_row_line + int(rows)
 
 
-def _merge_duplicates(frame, i, j, order_rows, fn, ft, br, props, atol_scale):
+def _merge_duplicates(frame, i, j, fn, ft, br, props, atol_scale):
     """Merge pairs listed twice (full neighbour lists, newton off); raise when the two rows disagree."""
     n = len(i)
     if n < 2:
@@ -177,7 +177,7 @@ def join_contacts(snapshot: Snapshot, frame: LammpsContactFrame, mu=None, atoms_
     for arr in (fn, ft):
         if arr is not None and arr.size:
             scale = max(scale, float(np.nanmax(np.abs(arr))))
-    keep = _merge_duplicates(frame, i, j, None, fn, ft, br, props, scale)
+    keep = _merge_duplicates(frame, i, j, fn, ft, br, props, scale)
     if keep.shape[0] != len(i):
         i, j = i[keep], j[keep]
         fn = None if fn is None else fn[keep]
