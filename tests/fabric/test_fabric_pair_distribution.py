@@ -64,3 +64,17 @@ def test_errors():
         pair_distribution(snap, r_max=6.0)
     with pytest.raises(ValidationError, match="two particles"):
         pair_distribution(Snapshot([[0.0, 0.0]], [0.1], Box([10.0, 10.0])))
+
+
+def test_rows_along_x_show_in_g_r_theta():
+    # a square lattice, spacing 1: the nearest neighbours lie at theta = 0, 90, 180, 270 degrees only
+    n = 20
+    x, y = np.meshgrid(np.arange(n) + 0.5, np.arange(n) + 0.5)
+    pos = np.stack([x.ravel(), y.ravel()], axis=1)
+    snap = Snapshot(pos, np.full(len(pos), 0.5), Box([float(n), float(n)]))
+    g = pair_distribution(snap, r_max=1.3, n_r=13, n_theta=8)      # theta bins of 45 degrees from 0
+    shell = g.counts["all"][9]                                       # r in [0.9, 1.0): rounding of exactly 1
+    shell = shell + g.counts["all"][10]
+    assert shell.sum() == 4 * len(pos)
+    np.testing.assert_array_equal(shell[[1, 3, 5, 7]], 0)             # no neighbour at 45, 135, ... degrees
+    assert np.all(shell[[0, 2, 4, 6]] == len(pos))

@@ -123,3 +123,17 @@ def test_normal_anisotropies():
     assert r.rho_z == pytest.approx(0.0)
     r2 = normal_anisotropies(np.diag([1.0, 2.0]), np.diag([1.0, 1.0]))
     assert np.isnan(r2.eps_z) and r2.eps_x == pytest.approx(-0.25)
+
+
+@pytest.mark.parametrize("lattice", ["fcc", "bcc"])
+def test_cubic_crystals_are_isotropic_in_3d(lattice):
+    import fabric_lattices
+    from contactnet import find_contacts
+
+    snap = getattr(fabric_lattices, lattice)()
+    snap = snap.replace(contacts=find_contacts(snap, tol=1e-9))
+    z = 12 if lattice == "fcc" else 8
+    assert len(snap.contacts) == z * snap.n_particles // 2
+    np.testing.assert_allclose(fabric_tensor(snap), np.eye(3) / 3, atol=1e-14)
+    np.testing.assert_allclose(fabric_tensor(snap, normalization="particle"), z * np.eye(3) / 3, atol=1e-12)
+    assert anisotropy(fabric_tensor(snap)) == pytest.approx(0.0, abs=1e-13)

@@ -270,10 +270,20 @@ def classify_structure(q4, q6, fluid_q6: float = 0.4, references=None) -> np.nda
     >>> classify_structure([0.19, 0.10, 0.50, 0.05], [0.57, 0.48, 0.62, 0.30]).tolist()
     [1, 2, 3, 0]
 
+    Raises
+    ------
+    ValidationError
+        Arrays of different lengths or no crystal reference.
+
     References
     ----------
     Seed 003 (Fig. 4: fluid / fcc / hcp / bcc regions of the (q4, q6) plane
     after Eslami et al.); SPEC.md section 4.
+
+    Notes
+    -----
+    A nearest-reference rule, not Eslami et al.'s hand-drawn region borders
+    (which the seed shows only as a sketch).  O(N).
     """
     q4 = as_float_array(q4, "q4", (None,), finite=False)
     q6 = as_float_array(q6, "q6", (q4.shape[0],), finite=False)
@@ -325,6 +335,11 @@ def hexatic(snapshot, cutoff: float | None = None, k: int = 6) -> np.ndarray:
     References
     ----------
     D. R. Nelson and B. I. Halperin, Phys. Rev. B 19, 2457 (1979).
+
+    Notes
+    -----
+    ``exp(i k theta)`` as the k-th power of the unit bond vector in the
+    complex plane.  O(N) cell-list search plus O(N_b k).
     """
     snapshot = check_snapshot(snapshot, "hexatic")
     if snapshot.dim != 2:

@@ -34,6 +34,23 @@ def particle_stress_values(snapshot, component: str = "xy", kind: str = "total")
     Returns
     -------
     numpy.ndarray, shape (N,)
+
+    Raises
+    ------
+    ValidationError
+        Unknown component or kind, or no forces.
+
+    Examples
+    --------
+    >>> from contactnet import Box, Contacts, Snapshot
+    >>> c = Contacts([0], [1], state=[3], normal_force=[2.0])
+    >>> snap = Snapshot([[0.0, 0.0], [1.0, 0.0]], [0.5, 0.5], Box([10.0, 10.0]), c)
+    >>> particle_stress_values(snap, "pressure").tolist()
+    [0.5, 0.5]
+
+    References
+    ----------
+    Seed 001 eq 3 (particle stress contributions ``sigma_i``).
     """
     s = particle_stresslets(snapshot, kind)
     return _component(s, component)
@@ -198,6 +215,17 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
         half a periodic plane spacing of some frame, an unknown method, or
         ``"fft"`` on a box with walls.
 
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from contactnet import Box
+    >>> rng = np.random.default_rng(0)
+    >>> pos = np.broadcast_to(rng.uniform(0, 10, (100, 2)), (5, 100, 2))
+    >>> values = 1.0 + 0.1 * rng.normal(size=(5, 1)) * np.ones((5, 100))   # all particles fluctuate together
+    >>> c = stress_correlation_from_arrays(pos, values, Box([10.0, 10.0]), n_r=4)
+    >>> bool(np.allclose(c.s, c.s[0]))
+    True
+
     References
     ----------
     Seed 001 eq 3 and the fluctuation susceptibility defined after it.
@@ -320,6 +348,11 @@ def stress_correlation(snapshots, component: str = "xy", kind: str = "total", r_
     References
     ----------
     Seed 001 eq 3 and the fluctuation susceptibility ``chi^``.
+
+    Notes
+    -----
+    Stresslets of every frame are computed first (O(T N_c)), then
+    :func:`stress_correlation_from_arrays` does the pair sums.
     """
     frames = list(snapshots)
     if not frames:

@@ -212,6 +212,10 @@ def stress_tensor(snapshot) -> np.ndarray:
     References
     ----------
     SPEC.md section 4: ``sigma = (1/V) sum_c r_ij (x) F_ij``.
+
+    Notes
+    -----
+    ``stress_parts(snapshot).total``; O(N_c) per force kind.
     """
     return stress_parts(snapshot).total
 
@@ -323,9 +327,19 @@ def stress_invariants(sigma) -> StressInvariants:
     >>> r.pressure, r.shear, r.n1
     (2.0, 0.5, -2.0)
 
+    Raises
+    ------
+    ValidationError
+        Not a finite 2x2 or 3x3 array.
+
     References
     ----------
     SPEC.md section 4.
+
+    Notes
+    -----
+    ``shear`` uses the symmetric part because tangential forces make the
+    pair-force stress slightly asymmetric.
     """
     s = as_float_array(sigma, "sigma", (None, None))
     if s.shape[0] != s.shape[1] or s.shape[0] not in (2, 3):
@@ -390,6 +404,10 @@ def stress_histogram(values, bins=50, range=None, normalize_by_mean: bool = Fals
     References
     ----------
     Seed 001 section III C (shear stress and particle pressure distributions).
+
+    Notes
+    -----
+    :func:`numpy.histogram` with ``density=True``; O(T).
     """
     x = as_float_array(values, "values", (None,))
     if x.size == 0:
@@ -436,6 +454,11 @@ def stress_fractions(series, component: str = "xy") -> dict:
     References
     ----------
     Seed 001, Fig. 5 (fractions ``sigma_H/sigma`` and ``sigma_C/sigma``).
+
+    Notes
+    -----
+    Ratio of time averages (not the average of per-frame ratios, which is
+    unstable when the total passes near zero).  O(T N_c).
     """
     getters = {"xy": lambda s: s.shear, "pressure": lambda s: s.pressure, "n1": lambda s: s.n1,
                "n2": lambda s: s.n2}

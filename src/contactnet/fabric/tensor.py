@@ -151,6 +151,10 @@ def fabric_eigen(tensor) -> FabricEigen:
     References
     ----------
     Seed 002, eqs 26-27 (eigenvalues of the fabric, anisotropy A).
+
+    Notes
+    -----
+    ``numpy.linalg.eigh`` of the symmetric part: O(d^3).
     """
     t = _symmetric(tensor)
     values, vectors = np.linalg.eigh(t)
@@ -190,9 +194,18 @@ def anisotropy(tensor) -> float:
     >>> anisotropy([[1.0, 0.0], [0.0, 0.0]])
     1.0
 
+    Raises
+    ------
+    ValidationError
+        Not a finite 2x2 or 3x3 array.
+
     References
     ----------
     Seed 002 section on contact anisotropy (eigenvalues of eq 26).
+
+    Notes
+    -----
+    Same as ``fabric_eigen(tensor).anisotropy``.
     """
     return fabric_eigen(tensor).anisotropy
 
@@ -231,10 +244,20 @@ def normal_anisotropies(stress, fabric) -> NormalAnisotropies:
     >>> round(r.eps_x, 12), round(r.rho_x, 12)
     (0.25, 0.25)
 
+    Raises
+    ------
+    ValidationError
+        Arrays that are not 2x2 or 3x3, or of different shapes.
+
     References
     ----------
     Seed 004, Fig. 4 and the text around it (``sigma_xx/sigma_yy - 1 = 2 eps_x``,
     ``R_xx/R_yy - 1 = 2 rho_x``).
+
+    Notes
+    -----
+    Only diagonal ratios enter, so the stress sign convention does not
+    matter; a zero ``yy`` component gives NaN.
     """
     s = _symmetric(stress, "stress")
     r = _symmetric(fabric, "fabric")
