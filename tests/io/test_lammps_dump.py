@@ -250,3 +250,11 @@ def test_compressed_truncated_stream_warns(tmp_path):
     cut2.write_bytes(blob[: int(len(blob) * 0.5)])
     with pytest.warns(TruncatedFileWarning):
         list(read_lammps_dump(cut2))
+
+
+def test_text_element_column_is_skipped(tmp_path):
+    text = frame_text(0, [[1, 1, "Fe", 0.5, 1.0, 2.0, 0.0], [2, 1, "Cu", 0.5, 3.0, 4.0, 0.0]],
+                      columns="id type element radius x y z")
+    snap = next(iter(read_lammps_dump(write(tmp_path / "el.dump", text))))
+    np.testing.assert_array_equal(snap.positions, [[1.0, 2.0], [3.0, 4.0]])
+    assert "element" not in snap.properties

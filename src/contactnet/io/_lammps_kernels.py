@@ -38,7 +38,8 @@ TRUNCATED = 7         # the data ends inside a row (no final newline)
 # column kinds
 KIND_FLOAT = 0
 KIND_INT = 1
-KIND_SKIP = 2
+KIND_SKIP = 2          # a number that is checked but not stored
+KIND_TEXT = 3          # any token (e.g. LAMMPS's 'element' names), skipped unchecked
 
 _TWO53 = 9007199254740992
 _POW10 = np.array([10.0 ** k for k in range(23)], dtype=np.float64)
@@ -286,6 +287,10 @@ def parse_rows(buf, pos, limit, eof, row0, n_rows, kind, offset, stride, fout, i
             if buf[pos] == 10:
                 return TOO_FEW, pos, r, c, n_slow
             k = kind[c]
+            if k == KIND_TEXT:
+                while pos < limit and not _is_end(buf[pos]):
+                    pos += 1
+                continue
             if k == KIND_INT:
                 v, newpos, ok = parse_int(buf, pos, limit)
                 if not ok:

@@ -19,6 +19,9 @@ __all__ = ["read_lammps_dump", "DumpLayout", "count_frames"]
 #: Column names LAMMPS writes as integers.
 INT_COLUMNS = frozenset({"id", "type", "mol", "ix", "iy", "iz", "proc", "procp1"})
 
+#: Column names LAMMPS writes as text; they are skipped.
+TEXT_COLUMNS = frozenset({"element"})
+
 #: Coordinate column families, in order of preference.
 COORDINATE_STYLES = (("x", "y", "z"), ("xs", "ys", "zs"), ("xu", "yu", "zu"), ("xsu", "ysu", "zsu"))
 
@@ -155,6 +158,9 @@ class DumpLayout:
         # 2D: z, vz and the in-plane spin components are absorbed (checked, then dropped)
         for c in columns:
             if c in used:
+                continue
+            if c in TEXT_COLUMNS:
+                kind[index[c]] = K.KIND_TEXT
                 continue
             if c in INT_COLUMNS:
                 scalar_int(c, c)
@@ -461,7 +467,8 @@ def read_lammps_dump(path, strict: bool = False, frames=None, *, dim: int | None
         - ``velocities`` from ``vx vy [vz]``, ``angular_velocities`` from
           ``omegaz`` (2D) or ``omegax omegay omegaz`` (3D);
         - every other column in ``properties`` by its header name
-          (``id``-like integer columns such as ``ix`` as int64).
+          (``id``-like integer columns such as ``ix`` as int64); the text
+          column ``element`` is skipped.
 
     Raises
     ------
