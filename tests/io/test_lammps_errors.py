@@ -294,3 +294,15 @@ def test_warnings_are_not_errors_otherwise():
         snaps = list(read_lammps(data("shear2d.atoms.dump"), data("shear2d.contacts.dump"), RECOMMENDED_COLUMNS,
                                  mu=0.5))
     assert len(snaps) == 3 and all(np.all(s.contacts.state <= 2) for s in snaps)
+
+
+@pytest.mark.parametrize("name,n_frames,line", [("shear2d.flip.truncated_rows.dump", 2, 485),
+                                                ("shear2d.flip.truncated_header.dump", 3, 631)])
+def test_committed_truncated_fixtures(name, n_frames, line):
+    path = data(name)
+    with pytest.warns(TruncatedFileWarning, match=re.escape(name) + f", line {line}"):
+        snaps = list(read_lammps_dump(path, radius=0.5))
+    assert len(snaps) == n_frames
+    with pytest.raises(FormatError, match="truncated") as exc:
+        list(read_lammps_dump(path, radius=0.5, strict=True))
+    assert exc.value.line == line
