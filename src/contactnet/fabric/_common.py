@@ -1,4 +1,4 @@
-"""Shared helpers of :mod:`contactnet.fabric`: contact selection, species pairs, cell grids."""
+"""Shared helpers of :mod:`contactnet.fabric`: input checks, species pairs, cell grids for the pair loops."""
 
 from __future__ import annotations
 
@@ -7,7 +7,9 @@ import numpy as np
 from ..errors import ValidationError
 from ..snapshot import Snapshot
 
+
 def check_snapshot(snapshot, what: str) -> Snapshot:
+    """``snapshot`` itself, or a ValidationError naming the function that needed one."""
     if not isinstance(snapshot, Snapshot):
         raise ValidationError(f"{what} needs a contactnet.Snapshot (got {type(snapshot).__name__})",
                               name="snapshot")
@@ -53,7 +55,7 @@ def pair_names(names):
 
 
 def cell_grid(box, cutoff: float):
-    """Cell counts per axis so every cell is at least ``cutoff`` wide, and wrapped fractional coordinates."""
+    """Cell counts per axis (int64, (d,)) so that every cell is at least ``cutoff`` wide under any tilt."""
     spacings = box.plane_spacings()
     n_cells = np.maximum(np.floor(spacings / cutoff), 1).astype(np.int64)
     while np.prod(n_cells.astype(np.float64)) > 4e7:
@@ -90,6 +92,7 @@ def pair_grid(box, positions, cutoff: float, single_x: bool = False):
 
 
 def fractional_wrapped(box, positions):
+    """Fractional coordinates (N, d), wrapped into [0, 1) along periodic axes."""
     frac = box.fractional(positions)
     per = box.periodic
     frac[:, per] -= np.floor(frac[:, per])
