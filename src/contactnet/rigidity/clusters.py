@@ -202,7 +202,13 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
     disk geometry is not generic when sliding contacts exist: every normal
     bar passes through both centres, so a sliding contact does not resist
     rotation, and the true rank can be lower than the pebble count.  This is
-    the model the literature uses.  Cluster wrapping uses the contacts'
+    the model the literature uses.  On a periodic box the game is played on
+    the quotient multigraph (one node per particle, image offsets ignored):
+    compared with a fixed-torus periodic framework it can both miss one
+    constraint per wrapping cluster (a wrapping body cannot rotate) and call
+    rigid a wrapping cluster whose quotient rigidity comes only from closing
+    a loop around the box; non-wrapping clusters are unaffected (tested
+    against the constraint matrix).  Cluster wrapping uses the contacts'
     branch vectors (``snapshot.branch_vectors()``) with
     :func:`contactnet.network.cluster_wrapping`.
 
