@@ -123,6 +123,8 @@ def test_states_from_mu():
     assert set(np.unique(zero.contacts.state)) == {0, 3}
     with pytest.raises(ValidationError):
         list(read_lammps(ATOMS, CONTACTS, RECOMMENDED_COLUMNS, mu=-1))
+    with pytest.raises(ValidationError, match="no 'normal_force'"):
+        list(read_lammps(ATOMS, CONTACTS, mu=0.5))
 
 
 def test_normal_force_as_vector_and_branch_from_minimum_image():

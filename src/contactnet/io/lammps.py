@@ -186,13 +186,18 @@ def join_contacts(snapshot: Snapshot, frame: LammpsContactFrame, mu=None, atoms_
         props = {k: v[keep] for k, v in props.items()}
     props["ids_i"] = frame.ids_i[keep] if keep.shape[0] != len(frame.ids_i) else frame.ids_i
     props["ids_j"] = frame.ids_j[keep] if keep.shape[0] != len(frame.ids_j) else frame.ids_j
+    if mu is not None and (fn is None or ft is None):
+        missing = "normal_force" if fn is None else "tangential_force"
+        raise ValidationError(f"mu was given but the contact columns give no '{missing}'; map it in 'columns' "
+                              f"(e.g. contactnet.io.lammps.RECOMMENDED_COLUMNS for pair granular output)",
+                              name="columns")
     try:
         contacts = Contacts(i, j, normal_force=fn, tangential_force=ft, branch=br, properties=props)
         if mu is not None:
             contacts = classify_contacts(contacts, mu, eps)
         return snapshot.replace(contacts=contacts)
     except ValidationError as exc:
-        if getattr(exc, "name", None) == "mu" or (mu is not None and (fn is None or ft is None)):
+        if getattr(exc, "name", None) == "mu":
             raise
         raise FormatError(f"the contacts of timestep {frame.timestep} are not valid: {exc}", frame.path,
                           frame.line) from None
