@@ -7,9 +7,10 @@ largest rigid cluster spans the box.
 
 Each (N, p) case runs in a fresh subprocess: the kernels are compiled (or
 loaded from numba's cache) on a tiny network first, then ``rigid_clusters``
-is timed ``--repeats`` times and the median reported, together with the
-pebble-game part alone and the peak resident set size of the process
-(``resource.getrusage``, which includes building the network).
+is timed ``--repeats`` times and the median reported (wall clock, and the
+process CPU time, which is the steadier figure on a shared machine), together
+with the pebble-game part alone (wall) and the peak resident set size of the
+process (``resource.getrusage``, which includes building the network).
 
 Usage::
 
@@ -43,19 +44,21 @@ def run_case(n: int, p: float, repeats: int, model: str, seed: int) -> dict:
     rigid_clusters(warm, model=model)
     snap = jittered_lattice_network(n, p, seed=seed)
     c = snap.contacts
-    times, game_times = [], []
+    times, cpu_times, game_times = [], [], []
     result = None
     k, l = MODELS[model]
     mult = np.where(c.state == 2, 2, 1) if model == "frictional" else np.ones(len(c), np.int64)
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = rigid_clusters(snap, model=model)
         times.append(time.perf_counter() - t0)
+        cpu_times.append(time.process_time() - c0)
         t0 = time.perf_counter()
         pebble_game(snap.n_particles, c.i, c.j, mult, k=k, l=l)
         game_times.append(time.perf_counter() - t0)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return dict(n=snap.n_particles, p=p, model=model, contacts=len(c), seconds=statistics.median(times),
+                cpu_seconds=statistics.median(cpu_times),
                 game_seconds=statistics.median(game_times), runs=repeats, peak_mb=peak_mb,
                 redundant=result.n_redundant, clusters=result.n_clusters, m_rig=result.m_rig,
                 largest=result.largest_cluster_fraction, wraps=bool(result.wraps.any()))
@@ -77,7 +80,7 @@ def main(argv=None) -> int:
     sizes = [int(s) for s in (args.sizes or ([1e4, 1e5] if args.quick else [1e4, 1e5, 1e6]))]
     ps = args.p or list(P_VALUES)
     print(f"model={args.model}, median of {args.repeats} runs, JIT excluded, one process per case")
-    header = f"{'N':>8} {'p':>5} {'contacts':>9} {'seconds':>8} {'game s':>7} {'peak MB':>8} " \
+    header = f"{'N':>8} {'p':>5} {'contacts':>9} {'seconds':>8} {'cpu s':>7} {'game s':>7} {'peak MB':>8} " \
              f"{'redund.':>8} {'clusters':>8} {'m_rig':>6} {'largest':>7} {'wraps':>5}  target"
     print(header)
     status = 0
@@ -95,7 +98,8 @@ def main(argv=None) -> int:
             verdict = "" if target is None else ("ok" if r["seconds"] < target else f"MISSED (< {target} s)")
             if n == 1_000_000 and r["peak_mb"] >= 1024 and args.model == "frictional":
                 verdict += " MEMORY MISSED (< 1 GB)"
-            print(f"{r['n']:>8} {p:>5} {r['contacts']:>9} {r['seconds']:>8.3f} {r['game_seconds']:>7.3f} "
+            print(f"{r['n']:>8} {p:>5} {r['contacts']:>9} {r['seconds']:>8.3f} {r['cpu_seconds']:>7.3f} "
+                  f"{r['game_seconds']:>7.3f} "
                   f"{r['peak_mb']:>8.0f} {r['redundant']:>8} {r['clusters']:>8} {r['m_rig']:>6.3f} "
                   f"{r['largest']:>7.3f} {str(r['wraps']):>5}  {verdict}", flush=True)
     return status
