@@ -179,6 +179,7 @@ def expand_inputs(patterns, *, contacts=None, columns=None, mu=None, kind=None, 
     Returns
     -------
     list of InputSpec
+        With absolute paths (workers of a cluster may run elsewhere).
 
     Raises
     ------
@@ -206,7 +207,9 @@ def expand_inputs(patterns, *, contacts=None, columns=None, mu=None, kind=None, 
         if columns is not None and partner is None:
             raise ConfigError("--columns maps the columns of a LAMMPS 'dump local' contact file; give it with "
                               "--contacts")
-        specs.append(InputSpec(str(path), kd, partner, columns, mu, strict))
+        # absolute paths: Dask workers need not share this process's working directory
+        specs.append(InputSpec(os.path.abspath(path), kd, None if partner is None else os.path.abspath(partner),
+                               columns, mu, strict))
     return specs
 
 
