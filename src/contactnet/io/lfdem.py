@@ -170,6 +170,7 @@ class _Parser:
         self.path = os.fspath(path)
         self.kind = kind
         self.fh = _open_text(self.path)
+        self._lines = iter(self.fh)
         self.lineno = 0
         self.run = {}
         self.units = None
@@ -181,7 +182,7 @@ class _Parser:
         self.fh.close()
 
     def _readline(self):
-        line = self.fh.readline()
+        line = next(self._lines, "")
         if line:
             self.lineno += 1
         return line
@@ -306,6 +307,13 @@ class _Parser:
     def _parse_rows(self, rows, ncols, first_line):
         if not rows:
             return np.zeros((0, ncols))
+        try:   # fast path: numpy's C text parser
+            arr = np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2, comments=None)
+            if arr.shape == (len(rows), ncols):
+                return arr
+        except ValueError:
+            pass
+        # slow path: locate the bad row or token, accept LF-DEM's 'n' placeholders
         tokens = " ".join(rows).split()
         if len(tokens) != len(rows) * ncols:
             for k, r in enumerate(rows):
