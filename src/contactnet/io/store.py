@@ -90,6 +90,7 @@ import shutil
 import tempfile
 import time as _time
 import warnings
+import weakref
 from collections.abc import MutableMapping
 from typing import Iterator
 
@@ -162,7 +163,14 @@ class _Metadata(MutableMapping):
     """
 
     def __init__(self, store: "SnapshotStore"):
-        self._store = store
+        self._ref = weakref.ref(store)   # no cycle: a dropped store closes at once
+
+    @property
+    def _store(self) -> "SnapshotStore":
+        store = self._ref()
+        if store is None:
+            raise ValidationError("the store of this metadata view was closed and released", name="metadata")
+        return store
 
     def _data(self) -> dict:
         return self._store._catalog["metadata"]
@@ -283,10 +291,11 @@ class SnapshotStore:
                 self._open_read()
             self._load()
         except BaseException:
+            # nothing has been written to the store yet: the marker can go
             if self._file is not None:
                 self._file.close()
                 self._file = None
-            self._release_marker(remove=False)
+            self._release_marker(remove=True)
             raise
 
     # ------------------------------------------------------------------
@@ -542,6 +551,13 @@ class SnapshotStore:
 
     def __enter__(self):
         return self
+
+    def __del__(self):
+        if getattr(self, "_file", None) is not None:
+            try:
+                self.close()
+            except Exception:  # pragma: no cover - interpreter shutdown
+                pass
 
     def __exit__(self, *exc):
         self.close()
