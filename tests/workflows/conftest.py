@@ -1,43 +1,9 @@
-"""Small deterministic inputs for the workflow and CLI tests."""
+"""Fixtures of the workflow tests; the input builders live in workflow_inputs.py."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
-
-from contactnet import Box, Contacts, Snapshot
-from contactnet.generators import jittered_lattice_network
-
-
-def force_network(n, p, seed, mu=1.0, strain=None, tilt=0.0):
-    """A jittered-lattice network with Coulomb-consistent contact forces (states from the generator)."""
-    base = jittered_lattice_network(n, p, seed=seed)
-    c = base.contacts
-    rng = np.random.default_rng(seed + 1000)
-    fn = rng.uniform(0.5, 1.5, len(c))
-    nrm = c.branch / np.linalg.norm(c.branch, axis=1)[:, None]
-    perp = np.stack([-nrm[:, 1], nrm[:, 0]], axis=1)
-    ratio = np.where(c.state == 1, mu, rng.uniform(0.0, 0.8 * mu, len(c)))
-    ft = (ratio * fn * rng.choice([-1.0, 1.0], len(c)))[:, None] * perp
-    contacts = Contacts(c.i, c.j, state=c.state, normal_force=fn, tangential_force=ft, branch=c.branch)
-    return Snapshot(base.positions, base.radii, Box(base.box.lengths, tilt=tilt), contacts,
-                    species=(np.arange(base.n_particles) % 2), strain=strain, time=strain)
-
-
-P_SERIES = (0.2, 0.5, 0.8, 0.95, 0.35, 0.65)
-
-
-def write_store(path, n_frames=4, n=36, seed=0):
-    """A store of ``n_frames`` networks with a time-series table holding rate and eta_r at each frame."""
-    from contactnet.io import SnapshotStore
-
-    with SnapshotStore(path, "w") as store:
-        for k in range(n_frames):
-            strain = 0.25 * k
-            store.append(force_network(n, P_SERIES[k % len(P_SERIES)], seed + k, strain=strain))
-            store.append_row("timeseries", {"strain": strain + 0.125, "rate": 9.0, "eta_r": -1.0})
-            store.append_row("timeseries", {"strain": strain, "rate": 1.0 - 0.5 * k, "eta_r": 10.0 + k})
-    return path
+from workflow_inputs import write_store
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import force_network
+from workflow_inputs import force_network
 
 from contactnet import Box, Contacts, Snapshot
 from contactnet.errors import ConfigError, ValidationError

@@ -16,7 +16,7 @@ pytest.importorskip("matplotlib")
 
 @pytest.fixture(scope="module")
 def analysed_store(tmp_path_factory):
-    from conftest import write_store
+    from workflow_inputs import write_store
 
     store_path = write_store(tmp_path_factory.mktemp("fig") / "run.h5")
     result = analyze_inputs(expand_inputs([str(store_path)]))

@@ -1,7 +1,7 @@
 """Deterministic inputs for the figure tests and the reference images (one case per figure kind).
 
 Regenerate the references after an intended change of a figure with
-``python tests/plotting/cases.py`` and look at every image before committing.
+``python tests/plotting/plot_cases.py`` and look at every image before committing.
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("matplotlib")
 
-from cases import CASES, reference_path  # noqa: E402
+from plot_cases import CASES, reference_path  # noqa: E402
 
 from contactnet.plotting import save_figure  # noqa: E402
 
@@ -50,7 +50,7 @@ def test_image_has_expected_size_and_content(rendered, kind):
 def test_image_matches_reference(rendered, kind):
     path, _ = rendered[kind]
     ref = reference_path(kind)
-    assert os.path.exists(ref), f"missing reference image {ref}; run python tests/plotting/cases.py {kind}"
+    assert os.path.exists(ref), f"missing reference image {ref}; run python tests/plotting/plot_cases.py {kind}"
     a, b = _read(path), _read(ref)
     assert a.shape == b.shape
     assert _rms(a, b) < 6.0

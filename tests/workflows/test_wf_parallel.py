@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import write_store
+from workflow_inputs import write_store
 
 from contactnet.errors import ConfigError
 from contactnet.workflows import AnalysisOptions, Executor, analyze_inputs, expand_inputs, run_tasks
