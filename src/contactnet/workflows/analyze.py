@@ -73,6 +73,13 @@ COLUMN_DOCS = {
     "anisotropy": "A = 1 - lambda_min/lambda_max of the contact fabric",
     "fabric_angle": "principal direction of the fabric (radians from x)",
     "anisotropy_force": "A of the force-weighted fabric (seed 002 eq 26)",
+    "sigma_xx": "stress from the frame's pair forces and stresslets, (1/V) sum r (x) F, tension positive, in the "
+                "source's force/length^(d-1) units (not sigma_0); also sigma_xy, sigma_yy (and z components in 3D)",
+    "sigma_xy": "shear stress from the frame's forces (see sigma_xx)",
+    "sigma_yy": "see sigma_xx",
+    "rigid_wraps_x": "1 when a rigid cluster wraps the periodic box along x (also _y, _z)",
+    "network_wraps_x": "1 when a frictional cluster wraps the box along x (also _y, _z)",
+    "fabric_xx": "contact fabric tensor R = <n (x) n> (also fabric_xy, fabric_yy, ...)",
     "pressure": "Pi = -tr(sigma)/d",
     "n1": "N1 = sigma_xx - sigma_yy",
     "n2": "N2 = sigma_yy - sigma_zz (3D)",
