@@ -90,7 +90,7 @@ def test_processes_equal_serial(three_stores):
     np.testing.assert_array_equal(split.columns["z_mean"], serial.columns["z_mean"][6:])
 
 
-def test_dask_cluster_on_loopback_equals_serial(three_stores):
+def test_dask_cluster_on_loopback_equals_serial(three_stores, tmp_path):
     distributed = pytest.importorskip("distributed")
     specs = expand_inputs(three_stores)
     serial = analyze_inputs(specs, OPTIONS)           # compiles the kernels into the on-disk cache first
@@ -100,3 +100,14 @@ def test_dask_cluster_on_loopback_equals_serial(three_stores):
         result = analyze_inputs(specs, OPTIONS, executor=Executor(scheduler=cluster.scheduler_address))
         _same(serial, result)
         assert result.summary == serial.summary
+        # the command line on the same cluster
+        from contactnet.cli import main
+        from contactnet.workflows import read_table
+
+        out = tmp_path / "dask.h5"
+        assert main(["-q", "analyze", *three_stores, "-o", str(out), "--analyses", "network,fabric,stress",
+                     "--scheduler", cluster.scheduler_address]) == 0
+        columns, sources = read_table(out)
+        assert sources == serial.sources
+        for key, value in serial.columns.items():
+            np.testing.assert_array_equal(columns[key], value, err_msg=key)
