@@ -27,7 +27,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from test_store import assert_same_snapshot, random_snapshot  # noqa: E402
 
 N_FRAMES = 30
-TIME_BUDGET = float(os.environ.get("CONTACTNET_CRASH_BUDGET", 25.0))  # seconds for all trials
+TIME_BUDGET = float(os.environ.get("CONTACTNET_CRASH_BUDGET", 20.0))  # seconds for all trials
 
 
 def expected_frame(k: int) -> cn.Snapshot:

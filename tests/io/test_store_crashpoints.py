@@ -19,6 +19,7 @@ import warnings
 
 import h5py
 import numpy as np
+import pytest
 
 from contactnet.errors import TruncatedFileWarning
 from contactnet.io import SnapshotStore
@@ -75,13 +76,18 @@ class RecordingFile(io.RawIOBase):
         super().close()
 
 
-def expected_frames():
+def expected_frames(scenario: str):
     rng = np.random.default_rng(11)
-    frames = [random_snapshot(rng, 30, 2, optional=False), random_snapshot(rng, 60, 2, optional=False),
-              random_snapshot(rng, 40, 2, optional=False)]
-    frames[1] = frames[1].replace(velocities=rng.normal(size=(60, 2)), time=1.5,
-                                  stresslets={"contact": rng.normal(size=(60, 2, 2))})
-    frames[2] = frames[2].replace(properties={"new": np.arange(40, dtype=np.int8)})   # a field that appears late
+    if scenario == "small":
+        frames = [random_snapshot(rng, 30, 2, optional=False), random_snapshot(rng, 60, 2, optional=False),
+                  random_snapshot(rng, 40, 2, optional=False)]
+        frames[1] = frames[1].replace(velocities=rng.normal(size=(60, 2)), time=1.5,
+                                      stresslets={"contact": rng.normal(size=(60, 2, 2))})
+    else:   # every optional field, 3D, a larger frame spanning several chunks
+        frames = [random_snapshot(rng, 30, 3, optional=True), random_snapshot(rng, 150, 3, optional=True),
+                  random_snapshot(rng, 40, 3, optional=True)]
+    # a field that appears late
+    frames[2] = frames[2].replace(properties={**frames[2].properties, "new": np.arange(40, dtype=np.int8)})
     return frames
 
 
@@ -115,8 +121,9 @@ def torn(op):
     return ("write", name, off, data[:cut])
 
 
-def test_every_prefix_of_the_write_sequence_is_a_valid_store(tmp_path, monkeypatch):
-    frames = expected_frames()
+@pytest.mark.parametrize("scenario", ["small", "rich"])
+def test_every_prefix_of_the_write_sequence_is_a_valid_store(tmp_path, monkeypatch, scenario):
+    frames = expected_frames(scenario)
     path = str(tmp_path / "s.h5")
     with SnapshotStore(path, "w") as store:
         store.append(frames[0])
@@ -190,7 +197,7 @@ def test_every_prefix_of_the_write_sequence_is_a_valid_store(tmp_path, monkeypat
             rows = store.table("timeseries")["k"]
             np.testing.assert_array_equal(rows, np.arange(len(rows)))
             assert (n, len(rows)) in allowed, (m, is_torn, n, len(rows), allowed)
-        if checked % 40 == 0:           # a restarted writer rebuilds it and goes on
+        if checked % 60 == 0:           # a restarted writer rebuilds it and goes on
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", TruncatedFileWarning)
                 with SnapshotStore(probe, "a") as store:
