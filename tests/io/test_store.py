@@ -384,3 +384,17 @@ def test_live_writer_is_refused(tmp_path):
         writer.append(random_snapshot(np.random.default_rng(9), 5, 2))
         with pytest.raises(FormatError, match="open for writing by another process"):
             SnapshotStore(path)
+
+
+def test_frame_table(tmp_path):
+    rng = np.random.default_rng(10)
+    snaps = [random_snapshot(rng, n, 2, optional=o) for n, o in ((5, True), (7, False), (9, True))]
+    with SnapshotStore(tmp_path / "s.h5", "w") as store:
+        assert store.frame_table()["strain"].shape == (0,)
+        for s in snaps:
+            store.append(s)
+        t = store.frame_table()
+    np.testing.assert_array_equal(t["n_particles"], [5, 7, 9])
+    np.testing.assert_array_equal(t["n_contacts"], [len(s.contacts) for s in snaps])
+    assert t["strain"][0] == snaps[0].strain and np.isnan(t["strain"][1]) and t["timestep"][1] == -1
+    np.testing.assert_array_equal(t["box_tilt"], [s.box.tilt for s in snaps])

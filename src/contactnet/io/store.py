@@ -686,6 +686,34 @@ class SnapshotStore:
                 "strain": float(idx["strain"]) if flags & 4 else None,
                 "box_tilt": float(idx["box_tilt"][0])}
 
+    def frame_table(self) -> dict:
+        """Per-frame scalars of every frame, without reading any particle data.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray, each shape (n_frames,)
+            ``n_particles``, ``n_contacts`` (-1: no contact list), ``time`` and
+            ``strain`` (NaN where a frame has none), ``timestep`` (-1 where
+            absent) and ``box_tilt`` (the xy tilt).
+
+        Examples
+        --------
+        >>> strains = store.frame_table()["strain"]          # doctest: +SKIP
+        >>> late = [store[k] for k in np.flatnonzero(strains > 2.0)]  # doctest: +SKIP
+        """
+        n = len(self)
+        if n == 0 or not self._index:
+            empty_f, empty_i = np.zeros(0), np.zeros(0, dtype=np.int64)
+            return {"n_particles": empty_i, "n_contacts": empty_i, "time": empty_f, "timestep": empty_i,
+                    "strain": empty_f, "box_tilt": empty_f}
+        idx = {name: arr[:n] for name, arr in self._index.items()}
+        flags = idx["scalar_flags"].astype(np.int64)
+        return {"n_particles": idx["n_particles"].copy(), "n_contacts": idx["n_contacts"].copy(),
+                "time": np.where(flags & 1, idx["time"], np.nan),
+                "timestep": np.where(flags & 2, idx["timestep"], -1),
+                "strain": np.where(flags & 4, idx["strain"], np.nan),
+                "box_tilt": idx["box_tilt"][:, 0].copy()}
+
     # ------------------------------------------------------------------
     # writing frames
     def _new_id(self) -> int:
