@@ -22,11 +22,16 @@ On-disk layout (schema 1)
     /frames/particles/fNNNN  ragged per-particle data (rows, ...), gzip+shuffle
     /frames/contacts/fNNNN   ragged per-contact data (rows, ...), gzip+shuffle
     /frames/present/fNNNN    int8 (F,): 1 where frame k holds field NNNN
-    /tables/tNNNN/cNNNN      table columns (rows,)
+    /series/tNNNN/cNNNN      time-series columns (append_row), float64, unfiltered
+    /tables/tNNNN/cNNNN      analysis tables (write_table), any numeric dtype, gzip
 
-The catalog (a JSON document, the current version located by the commit
-record) names every field (kind, name, property key, dtype, trailing shape,
-dataset path), every table and its columns, and the user metadata.  Frame
+The commit record (JSON with CRC32 in the slot of the higher generation)
+holds ``frames``, ``prows`` / ``crows`` (next particle / contact row),
+``log`` (byte range of the current catalog in ``/_log``) and ``tables``
+(committed rows per table).  The catalog (a JSON document) names every field
+(kind, name, property key, dtype, trailing shape, dataset path, presence
+dataset), every table and its columns, the chunk rows, the dimension and the
+user metadata.  Frame
 ``k``'s particle rows are ``particle_start[k] : particle_start[k] + n_particles[k]``
 in every particle dataset that holds the frame.
 
