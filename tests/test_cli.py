@@ -148,7 +148,13 @@ def test_info_plot_report(tmp_path, capsys, analyzed):
     html = tmp_path / "report.html"
     assert main(["report", str(out), "-o", str(html)]) == 0
     page = html.read_text()
-    assert page.count("data:image/png;base64,") >= 2 and "f_rig" in page
+    # the analysed LAMMPS input is recorded in the table: the report pictures its last frame and g(theta)
+    assert page.count("data:image/png;base64,") == 4 and "f_rig" in page
+    assert "Snapshot: rigid clusters" in page and "g(θ), 3 frame(s)" in page
+    from contactnet.workflows import analysis_inputs
+
+    (spec,) = analysis_inputs(out)
+    assert spec.path == ATOMS and spec.contacts == PAIRS and spec.columns == MAP and spec.mu == 1.0
 
 
 def test_convert_to_vtk(tmp_path):

@@ -345,8 +345,8 @@ def _executor(args):
 
 
 def _cmd_analyze(args):
-    from .workflows import (analyze_inputs, expand_inputs, format_summary, parse_frames, write_csv, write_parquet,
-                            write_summary, write_table)
+    from .workflows import (analyze_inputs, expand_inputs, format_summary, parse_frames, write_analysis, write_csv,
+                            write_parquet)
 
     options = _analysis_options(args)
     specs = expand_inputs(args.inputs, contacts=args.contacts, columns=args.columns, mu=args.mu, kind=args.kind,
@@ -358,9 +358,7 @@ def _cmd_analyze(args):
         result = analyze_inputs(specs, options, selection, executor, progress=bar.update)
     finally:
         bar.close()
-    out = write_table(args.output, result.columns, sources=result.sources,
-                      attrs={"analyses": list(options.analyses), "mu": "none" if args.mu is None else args.mu})
-    write_summary(out, result.summary)
+    out = write_analysis(args.output, result, specs, options)
     written = [f"table: {out} (group analysis/, {result.summary['n_frames']} rows, {len(result.columns)} columns)"]
     if args.csv:
         written.append(f"csv:   {write_csv(args.csv, result.columns, result.sources)}")

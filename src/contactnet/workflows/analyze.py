@@ -37,7 +37,7 @@ from ..errors import ConfigError, ValidationError
 from ..snapshot import FRICTIONLESS, NON_SLIDING, SLIDING, Snapshot
 
 __all__ = ["ANALYSES", "AnalysisOptions", "analyze_snapshot", "analyze_snapshots", "summarize", "COLUMN_DOCS",
-           "format_summary"]
+           "format_summary", "prepare_snapshot", "frame_rigidity"]
 
 #: The analyses a frame can get, in the order they are run.
 ANALYSES = ("rigidity", "network", "fabric", "stress")
@@ -168,6 +168,29 @@ def prepare_snapshot(snapshot: Snapshot, options: AnalysisOptions) -> Snapshot:
     if snapshot.species is None and options.species_radius is not None:
         changes["species"] = (snapshot.radii >= options.species_radius).astype(np.int64)
     return snapshot.replace(**changes) if changes else snapshot
+
+
+def frame_rigidity(snapshot: Snapshot, mu=None, model: str = "frictional"):
+    """The prepared snapshot and its rigid clusters, with the same contact states the table uses.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+        With contacts.
+    mu : float, optional
+        Classifies stateless contacts that carry forces (source states are kept).
+    model : {"frictional", "central"}
+
+    Returns
+    -------
+    snapshot : Snapshot
+        :func:`prepare_snapshot` of the input (states set when ``mu`` allowed it).
+    rigidity : contactnet.rigidity.RigidityResult
+    """
+    from ..rigidity import rigid_clusters
+
+    snap = prepare_snapshot(snapshot, AnalysisOptions(mu=mu, rigidity_model=model))
+    return snap, rigid_clusters(snap, mu=None, model=model)
 
 
 def _wrap_columns(prefix, wraps, d):

@@ -14,7 +14,9 @@ at most one frame of one file.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+import json
 import math
 from dataclasses import dataclass
 
@@ -22,9 +24,10 @@ from ..errors import ContactnetError, FormatError, ValidationError
 from .analyze import AnalysisOptions, analyze_snapshot, summarize
 from .parallel import Executor, run_tasks
 from .sources import FrameSelection, InputSpec, iter_frames
-from .table import rows_to_columns
+from .table import TABLE_GROUP, rows_to_columns, write_summary, write_table
 
-__all__ = ["AnalysisTask", "AnalysisResult", "plan_tasks", "analyze_task", "analyze_inputs"]
+__all__ = ["AnalysisTask", "AnalysisResult", "plan_tasks", "analyze_task", "analyze_inputs", "write_analysis",
+           "analysis_inputs"]
 
 
 @dataclass(frozen=True)
@@ -150,3 +153,36 @@ def analyze_inputs(specs, options: AnalysisOptions | None = None, selection: Fra
     rows.sort(key=lambda r: (r["source"], r["frame"]))
     columns = rows_to_columns(rows)
     return AnalysisResult(columns, [s.path for s in specs], summarize(columns))
+
+
+def write_analysis(path, result: AnalysisResult, specs=(), options: AnalysisOptions | None = None):
+    """Write a batch result into ``path``: the table (group ``analysis/``), the summary, and how it was made.
+
+    The group's attributes record the inputs (``inputs``: JSON list of the
+    :class:`InputSpec` fields) and the options (``analyses``, ``mu``), so that
+    ``contactnet report`` can picture the last frame of the last input later.
+
+    Returns
+    -------
+    Path
+    """
+    attrs = {"inputs": [dataclasses.asdict(s) for s in specs]}
+    if options is not None:
+        attrs["analyses"] = list(options.analyses)
+        attrs["mu"] = "none" if options.mu is None else float(options.mu)
+    out = write_table(path, result.columns, sources=result.sources, attrs=attrs)
+    write_summary(out, result.summary)
+    return out
+
+
+def analysis_inputs(path, group: str = TABLE_GROUP) -> list:
+    """The :class:`InputSpec` list recorded by :func:`write_analysis` (empty when absent)."""
+    from ..errors import require
+
+    h5py = require("h5py", "HDF5 tables")
+    with h5py.File(path, "r") as f:
+        if group not in f or "inputs" not in f[group].attrs:
+            return []
+        raw = f[group].attrs["inputs"]
+    raw = raw.decode() if isinstance(raw, bytes) else raw
+    return [InputSpec(**d) for d in json.loads(raw)]

@@ -17,9 +17,9 @@ def rigid_cluster_arrays(snapshot, mu=None):
     particle : numpy.ndarray of int64, shape (N,)
     contact : numpy.ndarray of int64, shape (N_c,)
     """
-    from ..rigidity import rigid_clusters
+    from .analyze import frame_rigidity
 
-    r = rigid_clusters(snapshot, mu=mu)
+    _, r = frame_rigidity(snapshot, mu)
     indptr, indices = r.particle_clusters.indptr, r.particle_clusters.indices
     labels = np.full(snapshot.n_particles, -1, dtype=np.int64)
     has = np.diff(indptr) > 0

@@ -39,9 +39,11 @@ def jamming_onsets(x, rate) -> list:
 def snapshot_figure(snapshot, mu=None, **kwargs):
     """:func:`contactnet.plotting.plot_snapshot` with the rigid clusters of the frame computed."""
     from ..plotting import plot_snapshot
-    from ..rigidity import rigid_clusters
+    from .analyze import frame_rigidity
 
-    rig = rigid_clusters(snapshot, mu=mu) if snapshot.contacts is not None else None
+    rig = None
+    if snapshot.contacts is not None:
+        snapshot, rig = frame_rigidity(snapshot, mu)
     return plot_snapshot(snapshot, rig, **kwargs)
 
 
@@ -218,27 +220,35 @@ def report_from_file(table_path, out_path=None, *, snapshot=None, mu=None):
         Default: ``table_path`` with suffix ``.html``.
     snapshot : str or Path, optional
         Store (or other input) whose last frame is pictured; default
-        ``table_path`` itself when it is also a snapshot store.
+        ``table_path`` itself when it is also a snapshot store, else the last
+        input recorded in the table by ``analyze`` (when it still exists).
     mu : float, optional
 
     Returns
     -------
     Path
     """
-    from ..rigidity import rigid_clusters
+    from .analyze import frame_rigidity
     from .report import write_report
 
-    frame_src = snapshot
-    if frame_src is None and detect_kind(table_path) == "store" and _is_store(table_path):
-        frame_src = table_path
-    snap = rig = ang = None
-    if frame_src is not None:
-        from .sources import expand_inputs, iter_frames
+    from .batch import analysis_inputs
+    from .sources import expand_inputs, iter_frames
 
-        snap, _ = read_frame(frame_src, -1)
+    spec = None
+    if snapshot is not None:
+        spec = expand_inputs([snapshot])[0]
+    elif detect_kind(table_path) == "store" and _is_store(table_path):
+        spec = expand_inputs([table_path])[0]
+    else:   # the last input recorded by 'analyze', when it is still there
+        inputs = [s for s in analysis_inputs(table_path) if Path(s.path).exists()
+                  and (s.contacts is None or Path(s.contacts).exists())]
+        spec = inputs[-1] if inputs else None
+    snap = rig = ang = None
+    if spec is not None:
+        snap, _ = read_frame(spec.path, -1, contacts=spec.contacts, columns=spec.columns, mu=spec.mu,
+                             kind=spec.kind)
         if snap.contacts is not None and len(snap.contacts):
-            rig = rigid_clusters(snap, mu=mu)
-            spec = expand_inputs([frame_src])[0]
+            snap, rig = frame_rigidity(snap, mu if mu is not None else spec.mu)
             try:
                 ang = mean_angular_distribution(s for _, s, _ in iter_frames(spec))
             except ConfigError:
