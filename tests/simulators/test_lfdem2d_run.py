@@ -227,3 +227,30 @@ def test_run_resume_flag_and_config_mismatch(tmp_path):
         np.testing.assert_allclose(store.table("timeseries")["strain"], np.arange(21) * 0.0025, atol=1e-12)
     with pytest.raises(ConfigError, match="another configuration"):
         Simulation(cfg.replace(seed=1)).run(0.1, store=path, resume=True, quiet=True)
+
+
+def test_electrostatic_repulsion_run_and_resume_errors(tmp_path):
+    from contactnet.errors import FormatError
+
+    cfg = SimulationConfig(64, 0.7, stress=2.0, repulsion="electrostatic", seed=2, output_interval=0.05,
+                           timeseries_interval=0.002)
+    path = str(tmp_path / "edl.h5")
+    Simulation(cfg).run(0.2, store=path, quiet=True)
+    with SnapshotStore(path) as store:
+        ts = store.table("timeseries")
+        np.testing.assert_allclose(ts["shear_stress"], 2.0, rtol=1e-10)
+        # after the start-up transient the repulsive contribution to the viscosity is positive
+        assert np.mean(ts["eta_r_repulsive"][ts["strain"] > 0.1]) > 0.5
+        snap = store[len(store) - 1]
+        fr = np.linalg.norm(snap.contacts.repulsive_force, axis=1)
+        assert fr.max() > 0
+        # repulsion along the line of centres, pushing i away from j
+        b = snap.contacts.branch
+        assert np.all(np.einsum("ij,ij->i", snap.contacts.repulsive_force, b) <= 0)
+        assert np.abs(snap.stresslets["repulsive"]).max() > 0
+    with pytest.raises(FormatError, match="no checkpoint"):
+        Simulation.resume(str(tmp_path / "missing.h5"))
+    with pytest.raises(ConfigError, match="below the current strain"):
+        sim = Simulation(cfg)
+        sim.run(0.01, quiet=True)
+        sim.run(0.005, quiet=True)
