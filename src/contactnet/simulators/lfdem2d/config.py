@@ -64,10 +64,10 @@ class SimulationConfig:
         Rate-controlled: in units of ``6 pi eta_0 a_s^2 rate`` (LF-DEM's
         ``20000h``), default 2e4.  Stress-controlled: in units of ``F*``,
         default ``max(500, 200 stress)`` (overlaps near 1 %).
-    kt : float, optional
-        Tangential stiffness, same units; default ``kn / 2``.
     seed : int
         Seed of the initial configuration.  Default 0.
+    kt : float, optional
+        Tangential stiffness, same units as ``kn``; default ``kn / 2``.
     delta : float
         Lubrication regularisation ``1/(h + delta)``.  Default 1e-3.
     lubrication_cutoff : float
@@ -116,8 +116,8 @@ class SimulationConfig:
     rate: float | None = None
     repulsion: str = "critical_load"
     kn: float | None = None
-    kt: float | None = None
     seed: int = 0
+    kt: float | None = None
     delta: float = 1e-3
     lubrication_cutoff: float = 0.5
     debye_length: float = 0.05

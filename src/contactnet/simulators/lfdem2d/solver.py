@@ -30,9 +30,11 @@ class ResistanceSolver:
     near contact makes the condition number ~ 1/delta times the squared
     size of the clusters of near-touching particles, so CG (even with a
     block-Jacobi preconditioner) needs hundreds of iterations in the dense
-    frictional regime, while a direct factorisation costs a few ms at N =
-    1000 and solves the 3 right-hand sides (affine, contact, repulsive) for
-    the price of one.
+    frictional regime, and even preconditioned with the exact factorisation
+    of an earlier step it needs 6-19 iterations (no faster than
+    refactorising, measured at N = 5000).  The direct factorisation costs
+    ~10-15 ms at N = 1000 and solves the 3 right-hand sides (affine, contact,
+    repulsive) for the price of one; its cost grows as ~N^1.4 (2D fill).
     """
 
     def __init__(self, n: int):
