@@ -37,7 +37,7 @@ from ..errors import ConfigError, ValidationError
 from ..snapshot import FRICTIONLESS, NON_SLIDING, SLIDING, Snapshot
 
 __all__ = ["ANALYSES", "AnalysisOptions", "analyze_snapshot", "analyze_snapshots", "summarize", "COLUMN_DOCS",
-           "format_summary", "prepare_snapshot", "frame_rigidity"]
+           "format_summary", "prepare_snapshot", "frame_rigidity", "COLUMN_ORDER"]
 
 #: The analyses a frame can get, in the order they are run.
 ANALYSES = ("rigidity", "network", "fabric", "stress")
@@ -87,6 +87,22 @@ COLUMN_DOCS = {
     "eta_r": "relative viscosity (from the source, or sigma_xy/(eta_0 rate))",
     "rate": "shear rate (from the source)",
 }
+
+
+#: Column order of a table: metadata, rigidity, network, fabric, stress, then the source's own scalars.
+COLUMN_ORDER = (
+    "source", "frame", "time", "timestep", "strain", "n_particles", "n_contacts", "n_sliding", "n_non_sliding",
+    "n_frictionless",
+    "m_rig", "n_clusters", "rigid_largest_fraction", "n_independent", "n_redundant", "n_floppy",
+    "rigid_wraps_x", "rigid_wraps_y", "rigid_wraps_z",
+    "z_mean", "z2_mean", "z_net", "molloy_reed_s", "largest_fraction", "n_triangles", "triangle_fraction",
+    "rattler_fraction", "n_network_clusters", "network_wraps_x", "network_wraps_y", "network_wraps_z",
+    "anisotropy", "fabric_angle", "anisotropy_force", "fabric_xx", "fabric_xy", "fabric_xz", "fabric_yy",
+    "fabric_yz", "fabric_zz",
+    "sigma_xx", "sigma_xy", "sigma_xz", "sigma_yy", "sigma_yz", "sigma_zz", "pressure", "n1", "n2",
+    "sigma_xy_contact", "sigma_xy_hydrodynamic", "sigma_xy_repulsive",
+    "rate", "eta_r",
+)
 
 
 @dataclass(frozen=True)

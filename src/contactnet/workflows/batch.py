@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass
 
 from ..errors import ContactnetError, FormatError, ValidationError
-from .analyze import AnalysisOptions, analyze_snapshot, summarize
+from .analyze import COLUMN_ORDER, AnalysisOptions, analyze_snapshot, summarize
 from .parallel import Executor, run_tasks
 from .sources import FrameSelection, InputSpec, iter_frames
 from .table import TABLE_GROUP, rows_to_columns, write_summary, write_table
@@ -151,7 +151,7 @@ def analyze_inputs(specs, options: AnalysisOptions | None = None, selection: Fra
     for result in run_tasks(function, tasks, executor, on_result=callback):
         rows.extend(result)
     rows.sort(key=lambda r: (r["source"], r["frame"]))
-    columns = rows_to_columns(rows)
+    columns = rows_to_columns(rows, first=COLUMN_ORDER)
     return AnalysisResult(columns, [s.path for s in specs], summarize(columns))
 
 

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
-from .analyze import AnalysisOptions, summarize
+from .analyze import COLUMN_ORDER, AnalysisOptions, summarize
 from .parallel import Executor, run_tasks
 from .simulate import RunSpec, _dump, result_dict, run_simulation
 from .sources import FrameSelection, InputSpec, iter_frames
@@ -144,7 +144,7 @@ def run_sweep_point(task: SweepTask) -> dict:
         row = {"source": 0, "frame": k}
         row.update(analyze_snapshot(snap, task.options, scalars))
         rows.append(row)
-    columns = rows_to_columns(rows)
+    columns = rows_to_columns(rows, first=COLUMN_ORDER)
     write_table(store, columns, sources=[str(store)])
     steady = {k: v[columns["strain"] >= task.transient] for k, v in columns.items()} if "strain" in columns \
         else columns
