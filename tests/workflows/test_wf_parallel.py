@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from workflow_inputs import write_store
 
-from contactnet.errors import ConfigError
+from contactnet.errors import ConfigError, FormatError
 from contactnet.workflows import AnalysisOptions, Executor, analyze_inputs, expand_inputs, run_tasks
 from contactnet.workflows.batch import plan_tasks
 
@@ -86,6 +88,11 @@ def test_processes_equal_serial(three_stores):
     with Executor(workers=2) as pool:                       # one pool for both runs
         _same(analyze_inputs(specs[:2], OPTIONS), analyze_inputs(specs[:2], OPTIONS, executor=pool))
         split = analyze_inputs(specs[2:], OPTIONS, executor=pool)
+        # a worker's error comes back to the driver with the file named
+        bad = Path(three_stores[0]).with_name("junk.dump")
+        bad.write_text("ITEM: TIMESTEP\nnot-a-number\n")
+        with pytest.raises(FormatError, match="junk.dump"):
+            analyze_inputs(specs[:1] + expand_inputs([str(bad)]), OPTIONS, executor=pool)
     np.testing.assert_array_equal(split.columns["frame"], [0, 1, 2])
     np.testing.assert_array_equal(split.columns["z_mean"], serial.columns["z_mean"][6:])
 
