@@ -46,8 +46,8 @@ Units: ``a_s = 1``, force ``F* = 1`` (``F_CL`` or ``F_0``), Stokes drag
   driven by the shear, "contact" and "repulsive" include the lubrication
   their own forces drive.
 * Time step: ``dt = max_displacement / v_max`` with ``v_max`` the largest
-  non-affine particle speed, spin speed ``a |omega|``, contact sliding
-  speed or ``|rate| a_s`` (LF-DEM's rule), bounded by the contact-spring
+  non-affine particle speed or contact sliding speed, at least
+  ``|rate| a_s`` (LF-DEM's rule), bounded by the contact-spring
   stability limit and shortened to land exactly on output strains;
   forward Euler for positions and stretches.
 

@@ -207,8 +207,7 @@ class Engine:
             residual = float(np.abs(res).max() / scale)
         # time step from the largest non-affine displacement (LF-DEM) and the spring stability
         qv = q.reshape(n, 3)
-        v_max = max(float(np.sqrt(qv[:, 0] ** 2 + qv[:, 1] ** 2).max()),
-                    float(np.abs(qv[:, 2] * self.radii).max()), slide, abs(rate))
+        v_max = max(float(np.sqrt(qv[:, 0] ** 2 + qv[:, 1] ** 2).max()), slide, abs(rate))
         dt = cfg.max_displacement / v_max if v_max > 0 else cfg.max_displacement
         dt = min(dt, self.dt_stability)
         data = StepData(i, j, b, gaps, normals, in_contact, cstate, fn_spring, fn_spring + fn_dash, ft, fr, lub,
