@@ -48,8 +48,7 @@ def test_config_dict_round_trip_and_units():
     d = cfg.to_dict()
     assert d["mu"] == "inf"
     assert SimulationConfig.from_dict(d) == cfg
-    import tomllib
-
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
     toml = 'n_particles = 100\nphi = 0.76\nstress = 50.0\nmu = "inf"\noutput_interval = 0.1\n'
     assert SimulationConfig.from_dict(tomllib.loads(toml)) == cfg
     assert cfg.normal_stiffness == pytest.approx(1e4) and cfg.tangential_stiffness == pytest.approx(5e3)
