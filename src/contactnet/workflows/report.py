@@ -111,6 +111,7 @@ def write_report(table_path, out_path=None, *, title=None, snapshot=None, rigidi
         summary = summary or summarize(columns)
     out_path = Path(out_path) if out_path is not None else table_path.with_suffix(".html")
     figs = report_figures(columns, snapshot, rigidity, angular)
+    n_rows = len(next(iter(columns.values()))) if columns else 0
     title = title or f"contactnet report: {table_path.name}"
     rows = []
     for key, label in _SUMMARY_ROWS:
@@ -134,7 +135,8 @@ figure {{ display: inline-block; margin: 6px; vertical-align: top; }} figcaption
 .cols {{ columns: 2; font-size: 0.8em; }}
 </style></head><body>
 <h1>{html.escape(title)}</h1>
-<p>{html.escape(str(table_path))}: {summary.get('n_frames', 0)} frames, analysed by contactnet {contactnet.__version__};
+<p>{html.escape(str(table_path))}: {n_rows} frame(s) in the table, summary over {summary.get('n_frames', 0)};
+analysed by contactnet {contactnet.__version__};
 report written {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}.</p>
 <h2>Summary over the series</h2><table>{''.join(rows)}</table>
 <h2>Figures</h2>{imgs or '<p>(no quantity to plot)</p>'}
