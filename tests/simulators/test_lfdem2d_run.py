@@ -182,9 +182,13 @@ def test_resume_after_sigkill_continues_the_same_trajectory(tmp_path):
     ref_path = str(tmp_path / "ref.h5")
     Simulation(SimulationConfig(**_CFG)).run(_TARGET, store=ref_path, quiet=True)
     path = str(tmp_path / "killed.h5")
+    # The child sleeps 2 ms after every step (the trajectory does not depend on it) so that the
+    # kill lands mid-run however fast the machine is; the kill time itself stays random.
     script = textwrap.dedent(f"""
+        import time
         from contactnet.simulators.lfdem2d import Simulation, SimulationConfig
-        Simulation(SimulationConfig(**{_CFG!r})).run({_TARGET}, store={path!r}, quiet=True)
+        Simulation(SimulationConfig(**{_CFG!r})).run({_TARGET}, store={path!r}, quiet=True,
+                                                     step_callback=lambda state, data: time.sleep(0.002))
     """)
     proc = subprocess.Popen([sys.executable, "-c", script])
     ckpt = checkpoint_path(path)
