@@ -8,7 +8,6 @@ from contactnet.errors import ValidationError
 from contactnet.generators import jittered_lattice_network, triangular_lattice
 from contactnet.rigidity import rigid_clusters
 
-import naive
 
 H = np.sqrt(3) / 2
 OPEN = Box([100.0, 100.0], periodic=False)
