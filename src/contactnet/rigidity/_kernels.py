@@ -465,7 +465,7 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
     cstamp = np.full(n_comp_max, -1, np.int64)
     ccount = np.zeros(n_comp_max, np.int64)
     n_comp = 0
-    pool_size = 2 * n_copies + 8
+    pool_size = 4 * n_copies + n + 8  # live entries <= 2 C; the rebuild briefly holds old and new ones
     pool_comp = np.empty(pool_size, np.int64)
     pool_next = np.empty(pool_size, np.int64)
     for e in range(pool_size - 1):
