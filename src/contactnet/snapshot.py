@@ -185,6 +185,22 @@ class Contacts:
                     f"(merge duplicate rows before building Contacts)", name="i", index=b)
 
 
+def _check_unique_ids(ids: np.ndarray) -> None:
+    """Raise unless every id occurs once; O(N) by counting when ids are dense, else a sort."""
+    lo, hi = int(ids.min()), int(ids.max())
+    if hi - lo < 4 * len(ids) + 1024:
+        counts = np.bincount(ids - lo)
+        if counts.max() > 1:
+            raise ValidationError(f"array 'ids' holds id {int(np.argmax(counts > 1)) + lo} more than once; "
+                                  "ids must be unique", name="ids")
+        return
+    srt = np.sort(ids)
+    dup = srt[1:] == srt[:-1]
+    if dup.any():
+        raise ValidationError(f"array 'ids' holds id {srt[1:][dup][0]} more than once; ids must be unique",
+                              name="ids")
+
+
 @dataclass(frozen=True, eq=False)
 class Snapshot:
     """One instant of a particle simulation (SPEC.md section 1).
@@ -266,11 +282,7 @@ class Snapshot:
                 else as_index_array(ids, "ids")
             check_length("ids", ids, n, "particle")
             if n > 1:
-                srt = np.sort(ids)
-                dup = srt[1:] == srt[:-1]
-                if dup.any():
-                    raise ValidationError(f"array 'ids' holds id {srt[1:][dup][0]} more than once; ids must be unique",
-                                          name="ids")
+                _check_unique_ids(ids)
         if self.contacts is not None:
             if not isinstance(self.contacts, Contacts):
                 raise ValidationError("'contacts' must be a contactnet.Contacts", name="contacts")
