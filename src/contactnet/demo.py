@@ -105,7 +105,7 @@ def _figures_and_report(store, columns, summary, transient, outdir, title, xname
 def run_simulation_demo(outdir: Path, quick: bool = False, quiet: bool = False) -> DemoResult:
     """Simulate with :mod:`contactnet.simulators.lfdem2d`, analyse, draw and report (the default demo)."""
     from .workflows import AnalysisOptions, analyze_inputs, expand_inputs, format_summary, summarize
-    from .workflows import write_summary, write_table
+    from .workflows import write_table
     from .workflows.simulate import RunSpec, run_simulation
 
     t0 = time.perf_counter()
@@ -130,8 +130,7 @@ def run_simulation_demo(outdir: Path, quick: bool = False, quiet: bool = False) 
     transient = 0.0 if quick else 1.0
     steady = {k: v[columns["strain"] >= transient] for k, v in columns.items()}
     summary = summarize(steady)
-    write_table(store, columns, sources=[str(store)])
-    write_summary(store, summary)
+    write_table(store, columns, sources=[str(store)], summary=summary)
     paths = _figures_and_report(store, columns, summary, transient, outdir, "LF-DEM 2D", mu=sim["mu"])
     _say(quiet, f"summary over strain >= {transient:g}:", format_summary(summary))
     return DemoResult("simulation", outdir, store, *paths, summary, time.perf_counter() - t0)
@@ -141,7 +140,7 @@ def run_network_demo(outdir: Path, quick: bool = False, quiet: bool = False) -> 
     """Analyse generated frictional networks over a sweep of the non-sliding fraction p (no simulator)."""
     from .generators import jittered_lattice_network
     from .io import SnapshotStore
-    from .workflows import analyze_inputs, expand_inputs, format_summary, write_summary, write_table
+    from .workflows import analyze_inputs, expand_inputs, format_summary, write_table
 
     t0 = time.perf_counter()
     n = 100 if quick else 2500
@@ -157,8 +156,7 @@ def run_network_demo(outdir: Path, quick: bool = False, quiet: bool = False) -> 
     analysis = analyze_inputs(expand_inputs([str(store)]))
     columns = dict(analysis.columns)
     columns["p_nonsliding"] = columns["strain"]
-    write_table(store, columns, sources=[str(store)])
-    write_summary(store, analysis.summary)
+    write_table(store, columns, sources=[str(store)], summary=analysis.summary)
     paths = _figures_and_report(store, columns, analysis.summary, -np.inf, outdir, "generated network",
                                 xname="p_nonsliding")
     spanning = columns["p_nonsliding"][np.flatnonzero(columns["rigid_wraps_x"] + columns["rigid_wraps_y"] > 0)]

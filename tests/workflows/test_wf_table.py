@@ -78,3 +78,85 @@ def test_parquet(tmp_path):
     pq = pytest.importorskip("pyarrow.parquet")
     path = write_parquet(tmp_path / "t.parquet", _columns())
     assert pq.read_table(path).column("m_rig").to_pylist() == [0.5, 0.25, 1.0]
+
+
+def _frames(path):
+    from contactnet.io import SnapshotStore
+
+    with SnapshotStore(path, "r") as store:
+        return [(s.positions.copy(), s.strain) for s in store]
+
+
+def _assert_same_frames(a, b):
+    assert len(a) == len(b)
+    for (pa, sa), (pb, sb) in zip(a, b):
+        np.testing.assert_array_equal(pa, pb)
+        assert sa == sb
+
+
+def test_plain_groups_into_a_store_first_by_atomic_copy_then_in_place(store_path):
+    import os
+
+    before = _frames(store_path)
+    inode = os.stat(store_path).st_ino
+    write_table(store_path, _columns(), sources=[str(store_path)], summary={"f_rig": 0.5})
+    assert os.stat(store_path).st_ino != inode                  # the root got new groups in a renamed copy
+    inode = os.stat(store_path).st_ino
+    cols = rows_to_columns([{"source": 0, "frame": 0, "m_rig": 0.75}])
+    write_table(store_path, cols, sources=["x"], summary={"f_rig": 0.75})
+    assert os.stat(store_path).st_ino == inode                  # groups exist: rewritten in place
+    assert sorted(os.listdir(store_path.parent)) == ["run.h5"]   # no marker, no temporary copy left
+    _assert_same_frames(_frames(store_path), before)
+    with h5py.File(store_path, "r") as f:
+        assert sorted(f["analysis"]) == ["frame", "m_rig", "source"]   # the old z_mean column is gone
+        assert f["analysis/m_rig"][...].tolist() == [0.75]
+    assert read_summary(store_path) == {"f_rig": 0.75}
+
+
+def test_plain_groups_refused_while_a_store_writer_is_open(store_path):
+    from contactnet.io import SnapshotStore
+
+    with SnapshotStore(store_path, "a"):
+        with pytest.raises(FormatError, match="open for writing"):
+            write_summary(store_path, {"f_rig": 0.5})
+        with pytest.raises(FormatError, match="open for writing"):
+            write_table(store_path, _columns())
+    assert read_summary(store_path) == {}
+
+
+def _kill_inside_plain_write(path):
+    import os
+    import signal
+
+    from contactnet.workflows import table
+
+    def fill(g):
+        g.create_dataset("m_rig", data=np.arange(1000.0))
+        g.file.flush()
+        os.kill(os.getpid(), signal.SIGKILL)
+
+    table._replace_plain_groups(path, {"analysis": fill})
+
+
+@pytest.mark.parametrize("existing", [False, True], ids=["new-group", "in-place"])
+def test_store_survives_a_kill_inside_the_plain_group_write(store_path, existing):
+    import multiprocessing
+    import warnings
+
+    from contactnet.io import SnapshotStore
+
+    if existing:
+        write_table(store_path, _columns())
+    before = _frames(store_path)
+    child = multiprocessing.get_context("fork").Process(target=_kill_inside_plain_write, args=(store_path,))
+    child.start()
+    child.join(60)
+    assert child.exitcode == -9
+    _assert_same_frames(_frames(store_path), before)             # readable by a reader right after the kill
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with SnapshotStore(store_path, "a") as store:              # and recovered by the next writer
+            assert len(store) == len(before)
+    write_table(store_path, _columns(), summary={"f_rig": 0.5})  # the marker left by the kill is gone now
+    _assert_same_frames(_frames(store_path), before)
+    assert read_summary(store_path) == {"f_rig": 0.5}

@@ -24,7 +24,7 @@ from ..errors import ContactnetError, FormatError, ValidationError
 from .analyze import COLUMN_ORDER, AnalysisOptions, analyze_snapshot, summarize
 from .parallel import Executor, run_tasks
 from .sources import FrameSelection, InputSpec, iter_frames
-from .table import TABLE_GROUP, rows_to_columns, write_summary, write_table
+from .table import TABLE_GROUP, rows_to_columns, write_table
 
 __all__ = ["AnalysisTask", "AnalysisResult", "plan_tasks", "analyze_task", "analyze_inputs", "write_analysis",
            "analysis_inputs"]
@@ -170,9 +170,7 @@ def write_analysis(path, result: AnalysisResult, specs=(), options: AnalysisOpti
     if options is not None:
         attrs["analyses"] = list(options.analyses)
         attrs["mu"] = "none" if options.mu is None else float(options.mu)
-    out = write_table(path, result.columns, sources=result.sources, attrs=attrs)
-    write_summary(out, result.summary)
-    return out
+    return write_table(path, result.columns, sources=result.sources, attrs=attrs, summary=result.summary)
 
 
 def analysis_inputs(path, group: str = TABLE_GROUP) -> list:

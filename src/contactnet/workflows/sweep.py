@@ -27,7 +27,7 @@ from .analyze import COLUMN_ORDER, AnalysisOptions, summarize
 from .parallel import Executor, run_tasks
 from .simulate import RunSpec, _dump, result_dict, run_simulation
 from .sources import FrameSelection, InputSpec, iter_frames
-from .table import rows_to_columns, write_csv, write_summary, write_table
+from .table import rows_to_columns, write_csv, write_table
 
 __all__ = ["SweepTask", "SweepResult", "sweep_tasks", "run_sweep_point", "run_sweep", "steady_state",
            "FLOW_CURVE_GROUP", "point_name"]
@@ -145,11 +145,10 @@ def run_sweep_point(task: SweepTask) -> dict:
         row.update(analyze_snapshot(snap, task.options, scalars))
         rows.append(row)
     columns = rows_to_columns(rows, first=COLUMN_ORDER)
-    write_table(store, columns, sources=[str(store)])
     steady = {k: v[columns["strain"] >= task.transient] for k, v in columns.items()} if "strain" in columns \
         else columns
     summary = summarize(steady)
-    write_summary(store, summary)
+    write_table(store, columns, sources=[str(store)], summary=summary)
     with SnapshotStore(store, "r") as st:
         series = st.table("timeseries") if "timeseries" in st.tables() else {}
     row = {"phi": float(task.phi), "stress": float(task.stress)}

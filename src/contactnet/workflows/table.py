@@ -17,11 +17,27 @@ the frames), the table is also written through the store's crash-safe
 ``write_table("analysis", ...)``, so ``SnapshotStore(OUT).table("analysis")``
 returns it too; the plain ``analysis/`` group is a copy of the same columns
 (a few numbers per frame) kept for readers that know only h5py.
+
+Plain groups are written into a store only after the store is closed, while
+holding the store's writer marker ``<path>.writing``, so no store writer can
+open the file meanwhile (and none can be open: a live or dead writer's marker
+makes the write fail with :class:`~contactnet.errors.FormatError`).  A kill
+must never leave the store's root group half-rewritten (every frame hangs
+from it), so a plain group that the root does not hold yet is created in a
+copy of the file that atomically replaces it (the first analysis of a store
+copies the file once); later writes only rewrite that group's members in
+place, where an interrupted write can lose the plain ``analysis/`` copy, never
+the store's frames, series or tables.
 """
 
 from __future__ import annotations
 
+import fcntl
 import json
+import os
+import shutil
+import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -84,7 +100,8 @@ def rows_to_columns(rows, first=("source", "frame")) -> dict:
     return out
 
 
-def write_table(path, columns: dict, *, sources=(), group: str = TABLE_GROUP, attrs=None) -> Path:
+def write_table(path, columns: dict, *, sources=(), group: str = TABLE_GROUP, attrs=None,
+                summary: dict | None = None) -> Path:
     """Write (or replace) the table ``group`` in the HDF5 file ``path`` as 1-D datasets.
 
     The file is opened in append mode, so the table can sit beside the frames
@@ -102,6 +119,10 @@ def write_table(path, columns: dict, *, sources=(), group: str = TABLE_GROUP, at
         Group name (default ``"analysis"``).
     attrs : dict, optional
         Extra JSON-serialisable attributes of the group.
+    summary : dict, optional
+        Also write this series summary as :func:`write_summary` does, in the
+        same pass (one file copy instead of two when a store gets its first
+        plain groups).
 
     Returns
     -------
@@ -110,9 +131,17 @@ def write_table(path, columns: dict, *, sources=(), group: str = TABLE_GROUP, at
     Raises
     ------
     FormatError
-        Columns of different lengths or a column that is not 1-D.
+        Columns of different lengths or a column that is not 1-D; ``path`` is
+        a store open for writing elsewhere, or whose last writer died before
+        the store could recover it.
+
+    Notes
+    -----
+    Into a store, the plain groups are written as the module docstring
+    describes (after the store is closed, under its writer marker, new root
+    groups through an atomically renamed copy).
     """
-    h5py = require("h5py", "HDF5 tables")
+    require("h5py", "HDF5 tables")
     import contactnet
 
     path = Path(path)
@@ -129,10 +158,8 @@ def write_table(path, columns: dict, *, sources=(), group: str = TABLE_GROUP, at
 
         with SnapshotStore(path, "a") as store:
             store.write_table(group, {k: np.asarray(v) for k, v in columns.items()})
-    with h5py.File(path, "a") as f:
-        if group in f:
-            del f[group]
-        g = f.create_group(group)
+
+    def fill_table(g):
         g.attrs["contactnet_version"] = contactnet.__version__
         g.attrs["n_rows"] = 0 if n is None else int(n)
         g.attrs["sources"] = json.dumps([str(s) for s in sources])
@@ -141,7 +168,96 @@ def write_table(path, columns: dict, *, sources=(), group: str = TABLE_GROUP, at
             g.attrs[key] = json.dumps(value) if not isinstance(value, (int, float, str)) else value
         for key, value in columns.items():
             g.create_dataset(key, data=np.asarray(value))
+
+    fills = {group: fill_table}
+    if summary is not None:
+        fills[SUMMARY_GROUP] = _summary_filler(summary)
+    _replace_plain_groups(path, fills)
     return path
+
+
+def _summary_filler(summary: dict):
+    def fill(g):
+        for key, value in summary.items():
+            g.attrs[key] = value
+    return fill
+
+
+def _replace_plain_groups(path, fills: dict) -> None:
+    """Replace the root groups ``fills`` of ``path``, each filled by ``fills[name](group)``.
+
+    A plain HDF5 file is edited in place.  A snapshot store is edited only
+    under its writer marker, and its root group only in a copy that replaces
+    the file atomically (see the module docstring).
+    """
+    h5py = require("h5py", "HDF5 tables")
+    if not is_store(path):
+        with h5py.File(path, "a") as f:
+            for name, fill in fills.items():
+                if name in f:
+                    del f[name]
+                fill(f.create_group(name))
+        return
+    with _store_writer_marker(path):
+        try:
+            with h5py.File(path, "r") as f:
+                in_place = all(isinstance(f.get(name), h5py.Group) for name in fills)
+        except OSError:
+            raise FormatError("the last writer of this store did not close it; open it once with "
+                              "contactnet.io.SnapshotStore(path, 'a') to recover it, then write the table again",
+                              path=path) from None
+        if in_place:
+            # members and attributes of existing groups only: the root group is not rewritten
+            with h5py.File(path, "r+") as f:
+                for name, fill in fills.items():
+                    g = f[name]
+                    for key in list(g):
+                        del g[key]
+                    for key in list(g.attrs):
+                        del g.attrs[key]
+                    fill(g)
+            return
+        folder = os.path.dirname(os.path.abspath(path))
+        fd, tmp = tempfile.mkstemp(prefix=".analysis-", suffix=".h5.tmp", dir=folder)
+        os.close(fd)
+        try:
+            shutil.copyfile(path, tmp)
+            with h5py.File(tmp, "r+") as f:
+                for name, fill in fills.items():
+                    if name in f:
+                        del f[name]
+                    fill(f.create_group(name))
+            shutil.copymode(path, tmp)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+
+
+@contextmanager
+def _store_writer_marker(path):
+    """Hold a store's writer marker ``<path>.writing`` (the :class:`~contactnet.io.SnapshotStore` protocol).
+
+    The marker must not exist yet: a live writer holds it, and a dead writer's
+    stale marker is how the store knows to recover, so it is never taken over.
+    """
+    marker = os.fspath(path) + ".writing"
+    try:
+        fd = os.open(marker, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o644)
+    except FileExistsError:
+        raise FormatError("the store is open for writing by another process (or its last writer died: open it "
+                          "once with contactnet.io.SnapshotStore(path, 'a') to recover it)", path=path) from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        yield
+    finally:
+        # removed before the lock goes, as the store does: nobody sees an unlocked marker of ours
+        try:
+            os.unlink(marker)
+        except FileNotFoundError:
+            pass
+        os.close(fd)
 
 
 def is_store(path) -> bool:
@@ -189,14 +305,12 @@ def read_table(path, group: str = TABLE_GROUP):
 
 
 def write_summary(path, summary: dict, group: str = SUMMARY_GROUP) -> None:
-    """Store the series summary (flat dict of scalars) as attributes of ``group``."""
-    h5py = require("h5py", "HDF5 tables")
-    with h5py.File(path, "a") as f:
-        if group in f:
-            del f[group]
-        g = f.create_group(group)
-        for key, value in summary.items():
-            g.attrs[key] = value
+    """Store the series summary (flat dict of scalars) as attributes of ``group``.
+
+    Into a snapshot store this is as safe as :func:`write_table`; pass
+    ``summary=`` to :func:`write_table` to write both in one pass.
+    """
+    _replace_plain_groups(path, {group: _summary_filler(summary)})
 
 
 def read_summary(path, group: str = SUMMARY_GROUP) -> dict:
