@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..errors import require
 
-__all__ = ["new_figure", "save_figure", "figure_style"]
+__all__ = ["new_figure", "figure_and_axes", "save_figure", "figure_style"]
 
 #: rcParams every contactnet figure is drawn with, so that images are reproducible
 #: across sessions (reference-image tests depend on it).
@@ -64,6 +64,30 @@ def new_figure(size=(4.0, 3.0), dpi=100, polar=False, nrows=1, ncols=1, sharex=F
         kw = {"projection": "polar"} if polar else {}
         axes = fig.subplots(nrows, ncols, sharex=sharex, squeeze=True, subplot_kw=kw)
     return fig, axes
+
+
+def figure_and_axes(ax, size, dpi, polar=False):
+    """``(ax.figure, ax)`` to draw into the caller's axes, or a :func:`new_figure` of ``size`` and ``dpi``.
+
+    Parameters
+    ----------
+    ax : Axes or None
+        The caller's axes (polar ones when ``polar``); ``None`` for a new figure.
+    size : (float, float)
+        Width and height in inches of a new figure.
+    dpi : int
+        Resolution of a new figure.
+    polar : bool
+        Polar axes for a new figure.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    ax : Axes
+    """
+    if ax is None:
+        return new_figure(size, dpi, polar=polar)
+    return ax.figure, ax
 
 
 def save_figure(fig, path, dpi=None) -> Path:

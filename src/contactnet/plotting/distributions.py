@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._validation import as_float_array
-from ._common import figure_style, new_figure
+from ._common import figure_and_axes, figure_style
 
 __all__ = ["plot_m_rig_distribution"]
 
@@ -44,10 +44,7 @@ def plot_m_rig_distribution(m_rig, *, bins=20, ax=None, size=(3.2, 2.6), dpi=100
     Seed 002 eq. (18) and fig. 8 (d), (h), (l).
     """
     series = dict(m_rig) if isinstance(m_rig, dict) else {label or "": m_rig}
-    if ax is None:
-        fig, ax = new_figure(size, dpi)
-    else:
-        fig = ax.figure
+    fig, ax = figure_and_axes(ax, size, dpi)
     edges = np.linspace(0.0, 1.0, int(bins) + 1)
     palette = (color, "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd")
     with figure_style():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ValidationError
-from ._common import figure_style, new_figure
+from ._common import figure_and_axes, figure_style
 
 __all__ = ["plot_rose"]
 
@@ -50,10 +50,7 @@ def plot_rose(theta, g, *, ax=None, size=(3.2, 3.2), dpi=100, title=None, unifor
     """
     theta = np.asarray(theta, dtype=float)
     curves = dict(g) if isinstance(g, dict) else {"": g}
-    if ax is None:
-        fig, ax = new_figure(size, dpi, polar=True)
-    else:
-        fig = ax.figure
+    fig, ax = figure_and_axes(ax, size, dpi, polar=True)
     with figure_style():
         for k, (label, values) in enumerate(curves.items()):
             values = np.asarray(values, dtype=float)

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import ValidationError
 from ..snapshot import FRICTIONLESS, NON_SLIDING, SLIDING, Snapshot
-from ._common import figure_style, new_figure
+from ._common import figure_and_axes, figure_style
 
 __all__ = ["plot_snapshot", "particle_cluster_labels", "DEFAULT_COLORS"]
 
@@ -173,10 +173,7 @@ def plot_snapshot(snapshot: Snapshot, rigidity=None, *, particle_cluster=None, a
     else:
         labels, sizes = np.full(n, -1, dtype=np.int64), np.zeros(0, dtype=np.int64)
 
-    if ax is None:
-        fig, ax = new_figure(size, dpi)
-    else:
-        fig = ax.figure
+    fig, ax = figure_and_axes(ax, size, dpi)
     box = snapshot.box
     pos = _wrap_into_cell(snapshot.positions, box)
     radii = snapshot.radii
