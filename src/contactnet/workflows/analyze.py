@@ -214,6 +214,11 @@ def _wrap_columns(prefix, wraps, d):
     return {f"{prefix}_wraps_{_AXES[a]}": int(w[:, a].any()) for a in range(d)}
 
 
+def _tensor_columns(prefix, tensor, d):
+    """The upper triangle of a symmetric d x d tensor as ``{prefix}_xx, {prefix}_xy, ...`` columns."""
+    return {f"{prefix}_{_AXES[a]}{_AXES[b]}": float(tensor[a, b]) for a in range(d) for b in range(a, d)}
+
+
 def _rigidity_columns(snap: Snapshot, options: AnalysisOptions) -> dict:
     from ..rigidity import rigid_clusters
 
@@ -261,10 +266,7 @@ def _fabric_columns(snap: Snapshot, options: AnalysisOptions) -> dict:
     tensor = fabric_tensor(s)
     eig = fabric_eigen(tensor)
     out = {"anisotropy": float(anisotropy(tensor)), "fabric_angle": float(eig.angle)}
-    d = snap.dim
-    for a in range(d):
-        for b in range(a, d):
-            out[f"fabric_{_AXES[a]}{_AXES[b]}"] = float(tensor[a, b])
+    out.update(_tensor_columns("fabric", tensor, snap.dim))
     if s.contacts.normal_force is not None and np.any(s.contacts.normal_force > 0):
         out["anisotropy_force"] = float(anisotropy(fabric_tensor(s, weighted=True)))
     return out
@@ -282,10 +284,7 @@ def _stress_columns(snap: Snapshot, options: AnalysisOptions) -> dict:
     parts = stress_parts(snap)
     sigma = np.asarray(parts.total)
     d = snap.dim
-    out = {}
-    for a in range(d):
-        for b in range(a, d):
-            out[f"sigma_{_AXES[a]}{_AXES[b]}"] = float(sigma[a, b])
+    out = _tensor_columns("sigma", sigma, d)
     out["pressure"] = float(-np.trace(sigma) / d)
     out["n1"] = float(sigma[0, 0] - sigma[1, 1])
     if d == 3:
@@ -391,9 +390,13 @@ def analyze_snapshots(snapshots, options: AnalysisOptions | None = None):
     return rows
 
 
-def _mean(x):
+def _finite(x):
     x = np.asarray(x, dtype=float)
-    x = x[np.isfinite(x)]
+    return x[np.isfinite(x)]
+
+
+def _mean(x):
+    x = _finite(x)
     return float(x.mean()) if len(x) else math.nan
 
 
@@ -426,8 +429,7 @@ def summarize(columns) -> dict:
     n = len(next(iter(cols.values()))) if cols else 0
     out = {"n_frames": int(n)}
     if "m_rig" in cols:
-        m = cols["m_rig"].astype(float)
-        m = m[np.isfinite(m)]
+        m = _finite(cols["m_rig"])
         out["f_rig"] = float(m.mean()) if len(m) else math.nan
         out["var_m_rig"] = float(m.var()) if len(m) else math.nan
     if "z_mean" in cols and "z2_mean" in cols:
@@ -444,8 +446,7 @@ def summarize(columns) -> dict:
             out[name] = _mean(cols[key])
     for key in ("anisotropy", "eta_r", "pressure", "sigma_xy"):
         if key in cols:
-            x = cols[key].astype(float)
-            x = x[np.isfinite(x)]
+            x = _finite(cols[key])
             if len(x):
                 out[f"{key}_mean"] = float(x.mean())
                 out[f"{key}_std"] = float(x.std())
