@@ -58,7 +58,8 @@ class NeighbourSearch:
         ``branch = minimum image r_j - r_i`` under the current tilt."""
         cell = self.cell(tilt)
         area = self.lx * self.ly
-        spacing = np.array([area / np.hypot(cell[0, 1], self.ly), self.lx])
+        # distance between the faces crossed along x (spanned by (t, Ly)) and along y (spanned by (Lx, 0))
+        spacing = np.array([area / np.hypot(cell[0, 1], self.ly), self.ly])
         n_cells = np.maximum(np.floor(spacing / self.cutoff), 1).astype(np.int64)
         frac = np.empty_like(positions)
         frac[:, 1] = positions[:, 1] / self.ly
