@@ -175,3 +175,25 @@ def test_convert_to_vtk(tmp_path):
     labels, _ = rigid_cluster_arrays(snap, 1.0)
     assert mesh.points.shape[0] == 200
     np.testing.assert_array_equal(mesh.point_data["rigid_cluster"].ravel(), labels)
+
+
+def test_analyze_into_its_own_store_keeps_the_store_intact(tmp_path):
+    from contactnet.generators import jittered_lattice_network
+    from contactnet.io import SnapshotStore
+
+    store = tmp_path / "run.h5"
+    snaps = [jittered_lattice_network(64, p, seed=k) for k, p in enumerate((0.3, 0.9))]
+    with SnapshotStore(store, "w") as st:
+        for s in snaps:
+            st.append(s)
+    for _ in range(2):                  # the first run adds the plain groups, the second rewrites them
+        assert main(["-q", "analyze", str(store), "-o", str(store), "--workers", "1"]) == 0
+        with h5py.File(store, "r") as f:
+            m_rig = f["analysis/m_rig"][...]
+            assert "f_rig" in f["analysis_summary"].attrs
+        with SnapshotStore(store, "r") as st:
+            assert len(st) == 2 and not st.recovered
+            np.testing.assert_array_equal(st.table("analysis")["m_rig"], m_rig)
+            for k, s in enumerate(snaps):
+                np.testing.assert_array_equal(st[k].positions, s.positions)
+        assert sorted(os.listdir(tmp_path)) == ["run.h5"]     # no writer marker or copy left behind

@@ -208,7 +208,11 @@ def _replace_plain_groups(path, fills: dict) -> None:
                               path=path) from None
         if in_place:
             # members and attributes of existing groups only: the root group is not rewritten
-            with h5py.File(path, "r+") as f:
+            try:
+                f = h5py.File(path, "r+")
+            except OSError as exc:      # e.g. HDF5's file lock, held by a reader in another process
+                raise FormatError(f"cannot open for writing the analysis table ({exc})", path=path) from None
+            with f:
                 for name, fill in fills.items():
                     g = f[name]
                     for key in list(g):
