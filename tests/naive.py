@@ -545,6 +545,23 @@ def psi_naive(neighbour_vectors, k):
     return np.mean([np.exp(1j * k * math.atan2(v[1], v[0])) for v in neighbour_vectors])
 
 
+def cell_neighbours_naive(n_cells, periodic):
+    """For each flat cell (axis 0 fastest), the set of distinct cells within one cell along every axis."""
+    d = len(n_cells)
+    shape = tuple(int(n) for n in reversed(n_cells))          # C order of the reversed axes: axis 0 fastest
+    out = []
+    for rc in itertools.product(*[range(n) for n in shape]):
+        coord = rc[::-1]
+        seen = set()
+        for off in itertools.product((-1, 0, 1), repeat=d):
+            v = [coord[a] + off[a] for a in range(d)]
+            if any(not periodic[a] and not 0 <= v[a] < n_cells[a] for a in range(d)):
+                continue
+            seen.add(int(np.ravel_multi_index(tuple(v[a] % n_cells[a] for a in reversed(range(d))), shape)))
+        out.append(seen)
+    return out
+
+
 # ======================================================================
 # simulators (contactnet/simulators/lfdem2d/_kernels.py)
 # ======================================================================

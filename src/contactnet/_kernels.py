@@ -81,6 +81,58 @@ def cell_assign(frac, n_cells, periodic):
 
 
 @njit
+def cell_sort(frac, n_cells, periodic):
+    """Counting sort of particles by cell: the set-up every cell-list loop starts from.
+
+    Returns ``(cell_of, head, order)``: ``cell_of`` (N,) the flat cell of
+    each particle (:func:`cell_assign`); the particles of cell ``c`` are
+    ``order[head[c]:head[c + 1]]`` (``head`` has one entry per cell plus one),
+    in increasing index within a cell.  O(N + cells).
+    """
+    n, d = frac.shape
+    cell_of = cell_assign(frac, n_cells, periodic)
+    n_total = 1
+    for a in range(d):
+        n_total *= n_cells[a]
+    head = np.zeros(n_total + 1, np.int64)
+    for p in range(n):
+        head[cell_of[p] + 1] += 1
+    for c in range(n_total):
+        head[c + 1] += head[c]
+    order = np.empty(n, np.int64)
+    fill = head[:-1].copy()
+    for p in range(n):
+        c = cell_of[p]
+        order[fill[c]] = p
+        fill[c] += 1
+    return cell_of, head, order
+
+
+@njit
+def cell_coords(c, n_cells, coord):
+    """Integer coordinates of flat cell ``c`` into ``coord`` (d,) (axis 0 varies fastest)."""
+    rem = c
+    for a in range(coord.shape[0]):
+        coord[a] = rem % n_cells[a]
+        rem //= n_cells[a]
+
+
+@njit
+def neighbour_cell(coord, offsets, m, n_cells, periodic):
+    """Flat index of the cell at ``coord + offsets[m]``, wrapped on periodic axes; -1 beyond a wall."""
+    flat = 0
+    for a in range(coord.shape[0] - 1, -1, -1):
+        v = coord[a] + offsets[m, a]
+        if v < 0 or v >= n_cells[a]:
+            if periodic[a]:
+                v = v % n_cells[a]
+            else:
+                return -1
+        flat = flat * n_cells[a] + v
+    return flat
+
+
+@njit
 def _neighbour_offsets(n_cells, periodic, d):
     """All distinct neighbour-cell offsets in {-1, 0, 1}^d, as (M, d) int64.
 
@@ -128,22 +180,7 @@ def neighbour_pairs(positions, radii, frac, cell, periodic, n_cells, max_gap, re
     are incomplete and the caller must call again with a larger capacity.
     """
     n, d = positions.shape
-    cell_of = cell_assign(frac, n_cells, periodic)
-    n_total = 1
-    for a in range(d):
-        n_total *= n_cells[a]
-    # counting sort of particles by cell
-    head = np.zeros(n_total + 1, np.int64)
-    for p in range(n):
-        head[cell_of[p] + 1] += 1
-    for c in range(n_total):
-        head[c + 1] += head[c]
-    order = np.empty(n, np.int64)
-    fill = head[:-1].copy()
-    for p in range(n):
-        c = cell_of[p]
-        order[fill[c]] = p
-        fill[c] += 1
+    cell_of, head, order = cell_sort(frac, n_cells, periodic)
     offsets = _neighbour_offsets(n_cells, periodic, d)
     n_off = offsets.shape[0]
     out_i = np.empty(capacity, np.int64)
@@ -151,28 +188,12 @@ def neighbour_pairs(positions, radii, frac, cell, periodic, n_cells, max_gap, re
     out_b = np.empty((capacity, d), np.float64)
     count = 0
     coord = np.empty(d, np.int64)
-    nb = np.empty(d, np.int64)
     dr = np.empty(d)
     for p in range(n):
-        c = cell_of[p]
-        rem = c
-        for a in range(d):
-            coord[a] = rem % n_cells[a]
-            rem //= n_cells[a]
+        cell_coords(cell_of[p], n_cells, coord)
         for m in range(n_off):
-            ok = True
-            flat = 0
-            for a in range(d - 1, -1, -1):
-                v = coord[a] + offsets[m, a]
-                if v < 0 or v >= n_cells[a]:
-                    if periodic[a]:
-                        v = v % n_cells[a]
-                    else:
-                        ok = False
-                        break
-                nb[a] = v
-                flat = flat * n_cells[a] + v
-            if not ok:
+            flat = neighbour_cell(coord, offsets, m, n_cells, periodic)
+            if flat < 0:
                 continue
             for s in range(head[flat], head[flat + 1]):
                 q = order[s]

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._kernels import _neighbour_offsets, cell_assign
+from .._kernels import _neighbour_offsets, cell_coords, cell_sort, neighbour_cell
 from .._numba import njit
 
 TWO_PI = 2.0 * np.pi
@@ -245,47 +245,22 @@ def cell_table(frac, n_cells, periodic):
     """Sort particles by cell and tabulate each cell's neighbour cells.
 
     Returns ``(cell_of, head, order, table)``: particle ``order[head[c]:head[c+1]]``
-    lie in cell ``c``; ``table[c]`` lists the flat indices of the distinct
-    cells within one cell of ``c`` (``-1`` beyond a non-periodic wall).
+    lie in cell ``c`` (:func:`contactnet._kernels.cell_sort`, the set-up the
+    contact search uses too); ``table[c]`` lists the flat indices of the
+    distinct cells within one cell of ``c`` (``-1`` beyond a non-periodic
+    wall), tabulated once so that the pair loops do no index arithmetic.
     """
-    n, d = frac.shape
-    cell_of = cell_assign(frac, n_cells, periodic)
-    n_total = 1
-    for a in range(d):
-        n_total *= n_cells[a]
-    head = np.zeros(n_total + 1, np.int64)
-    for p in range(n):
-        head[cell_of[p] + 1] += 1
-    for c in range(n_total):
-        head[c + 1] += head[c]
-    order = np.empty(n, np.int64)
-    fill = head[:-1].copy()
-    for p in range(n):
-        c = cell_of[p]
-        order[fill[c]] = p
-        fill[c] += 1
+    d = frac.shape[1]
+    cell_of, head, order = cell_sort(frac, n_cells, periodic)
+    n_total = head.shape[0] - 1
     offsets = _neighbour_offsets(n_cells, periodic, d)
     n_off = offsets.shape[0]
     table = np.empty((n_total, n_off), np.int64)
     coord = np.empty(d, np.int64)
     for c in range(n_total):
-        rem = c
-        for a in range(d):
-            coord[a] = rem % n_cells[a]
-            rem //= n_cells[a]
+        cell_coords(c, n_cells, coord)
         for m in range(n_off):
-            flat = 0
-            ok = True
-            for a in range(d - 1, -1, -1):
-                v = coord[a] + offsets[m, a]
-                if v < 0 or v >= n_cells[a]:
-                    if periodic[a]:
-                        v = v % n_cells[a]
-                    else:
-                        ok = False
-                        break
-                flat = flat * n_cells[a] + v
-            table[c, m] = flat if ok else -1
+            table[c, m] = neighbour_cell(coord, offsets, m, n_cells, periodic)
     return cell_of, head, order, table
 
 
