@@ -42,6 +42,14 @@ from .granular import GranularFlowCurve
 __all__ = ["HydroResult", "linear_growth_rates", "simulate_hydrodynamic_1d"]
 
 
+def _check_model(model) -> None:
+    """The hydrodynamic model needs a GranularFlowCurve with a gradient coefficient ``a > 0``."""
+    if not isinstance(model, GranularFlowCurve):
+        raise ValidationError("'model' must be a GranularFlowCurve", name="model")
+    if model.a <= 0:
+        raise ValidationError(f"the hydrodynamic model needs a > 0 (got a = {model.a})", name="model")
+
+
 def linear_growth_rates(model: GranularFlowCurve, sigma0, k):
     r"""Both growth rates ``Omega`` of a mode ``e^{i k y}`` about stationary flow at ``sigma0``.
 
@@ -71,10 +79,7 @@ def linear_growth_rates(model: GranularFlowCurve, sigma0, k):
     Seed 000, "Hydrodynamic Model" (linear stability analysis); P. D. Olmsted,
     Rheol. Acta 47, 283 (2008).
     """
-    if not isinstance(model, GranularFlowCurve):
-        raise ValidationError("'model' must be a GranularFlowCurve", name="model")
-    if model.a <= 0:
-        raise ValidationError(f"the hydrodynamic model needs a > 0 (got a = {model.a})", name="model")
+    _check_model(model)
     sigma0 = check_scalar(sigma0, "sigma0", positive=True)
     k = np.asarray(k, dtype=np.float64)
     r0p = float(model.unperturbed_rate_derivative(sigma0))
@@ -223,10 +228,7 @@ def simulate_hydrodynamic_1d(model: GranularFlowCurve, sigma0, t_end, *, length=
     Seed 000, "Hydrodynamic Model"; M. Grob, A. Zippelius, C. Heussinger,
     Phys. Rev. E 93, 030901 (2016).
     """
-    if not isinstance(model, GranularFlowCurve):
-        raise ValidationError("'model' must be a GranularFlowCurve", name="model")
-    if model.a <= 0:
-        raise ValidationError(f"the hydrodynamic model needs a > 0 (got a = {model.a})", name="model")
+    _check_model(model)
     sigma0 = check_scalar(sigma0, "sigma0", positive=True)
     t_end = check_scalar(t_end, "t_end", positive=True)
     length = check_scalar(length, "length", positive=True)

@@ -108,6 +108,20 @@ def _branch(phi, eta, name):
     return alpha, phi_j, float(np.sqrt(max(grad @ cov @ grad, 0.0))), fit.phi_m_err
 
 
+def _standard_errors(res, n_points: int) -> np.ndarray:
+    """One-sigma parameter errors of a ``least_squares`` result, ``sqrt(diag(s^2 (J^T J)^-1))``.
+
+    ``s^2 = |r|^2 / (n_points - m)`` for m parameters; NaN when ``J^T J`` is singular.
+    """
+    m = res.x.size
+    s2 = float(res.fun @ res.fun) / max(n_points - m, 1)
+    try:
+        cov = s2 * np.linalg.inv(res.jac.T @ res.jac)
+    except np.linalg.LinAlgError:
+        cov = np.full((m, m), np.nan)
+    return np.sqrt(np.clip(np.diag(cov), 0, None))
+
+
 def fit_frictional_fraction(sigma, fraction, *, fit_beta=False):
     """Fit ``f(sigma) = exp[-(sigma*/sigma)^beta]`` to measured frictional-contact fractions.
 
@@ -166,16 +180,10 @@ def fit_frictional_fraction(sigma, fraction, *, fit_beta=False):
         return np.exp(-(np.exp(p[0]) / sigma) ** beta) - frac
 
     res = least_squares(resid, p0, method="trf", xtol=1e-14, ftol=1e-14, gtol=1e-14)
-    n, m = sigma.size, len(p0)
     r = res.fun
-    s2 = float(r @ r) / max(n - m, 1)
-    try:
-        cov = s2 * np.linalg.inv(res.jac.T @ res.jac)
-    except np.linalg.LinAlgError:
-        cov = np.full((m, m), np.nan)
+    err = _standard_errors(res, sigma.size)
     sigma_star = float(np.exp(res.x[0]))
     beta = float(np.exp(res.x[1])) if fit_beta else 1.0
-    err = np.sqrt(np.clip(np.diag(cov), 0, None))
     return FrictionalFractionFit(sigma_star=sigma_star, beta=beta, sigma_star_err=float(sigma_star * err[0]),
                                  beta_err=float(beta * err[1]) if fit_beta else 0.0,
                                  rms=float(np.sqrt(np.mean(r**2))))
@@ -286,13 +294,7 @@ def fit_wyart_cates(phi, sigma, eta_r, *, low_stress_max, high_stress_min, frict
         res = best
         if not res.success:
             raise ContactnetError(f"sigma* fit did not converge: {res.message}")
-        m = len(p0)
-        s2 = float(res.fun @ res.fun) / max(phi.size - m, 1)
-        try:
-            cov = s2 * np.linalg.inv(res.jac.T @ res.jac)
-        except np.linalg.LinAlgError:
-            cov = np.full((m, m), np.nan)
-        err = np.sqrt(np.clip(np.diag(cov), 0, None))
+        err = _standard_errors(res, phi.size)
         sigma_star = float(np.exp(res.x[0]))
         beta = float(np.exp(res.x[1])) if fit_beta else 1.0
         s_err = sigma_star * float(err[0])
