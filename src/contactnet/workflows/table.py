@@ -193,10 +193,7 @@ def _replace_plain_groups(path, fills: dict) -> None:
     h5py = require("h5py", "HDF5 tables")
     if not is_store(path):
         with h5py.File(path, "a") as f:
-            for name, fill in fills.items():
-                if name in f:
-                    del f[name]
-                fill(f.create_group(name))
+            _recreate_groups(f, fills)
         return
     with _store_writer_marker(path):
         try:
@@ -227,16 +224,21 @@ def _replace_plain_groups(path, fills: dict) -> None:
         try:
             shutil.copyfile(path, tmp)
             with h5py.File(tmp, "r+") as f:
-                for name, fill in fills.items():
-                    if name in f:
-                        del f[name]
-                    fill(f.create_group(name))
+                _recreate_groups(f, fills)
             shutil.copymode(path, tmp)
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):
                 os.unlink(tmp)
             raise
+
+
+def _recreate_groups(f, fills: dict) -> None:
+    """Delete and create again the root groups ``fills`` of the open file ``f`` (rewrites the root group)."""
+    for name, fill in fills.items():
+        if name in f:
+            del f[name]
+        fill(f.create_group(name))
 
 
 @contextmanager
