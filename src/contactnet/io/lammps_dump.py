@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import os
-import warnings
 from typing import Iterator, Mapping
 
 import numpy as np
 
-from ..errors import FormatError, TruncatedFileWarning, ValidationError
+from ..errors import FormatError, ValidationError
 from ..snapshot import Snapshot
 from . import _lammps_kernels as K
-from ._lammps_source import ByteSource, Truncated
-from .lammps_header import FrameHeader, FrameSelector, read_header
+from ._lammps_frames import FrameStream, RowPlan, count_frames, next_line_width, status_message
+from ._lammps_source import ByteSource
+from .lammps_header import FrameHeader, FrameSelector
 
 __all__ = ["read_lammps_dump", "DumpLayout", "count_frames"]
 
@@ -27,25 +27,6 @@ COORDINATE_STYLES = (("x", "y", "z"), ("xs", "ys", "zs"), ("xu", "yu", "zu"), ("
 
 # ``dump atom`` of very old LAMMPS versions wrote a bare 'ITEM: ATOMS'
 _BARE_ATOM_COLUMNS = {5: ("id", "type", "xs", "ys", "zs"), 8: ("id", "type", "xs", "ys", "zs", "ix", "iy", "iz")}
-
-
-def _status_message(status, col, columns, text, n_rows, row, header, kind_name="atom"):
-    name = columns[col] if col < len(columns) else None
-    shown = text.decode("ascii", "replace").rstrip()[:120]
-    if shown.lstrip().startswith("ITEM:"):
-        return (f"the frame at line {header.line} says {n_rows} {kind_name} rows (NUMBER OF ...) but only {row} "
-                f"follow before the next 'ITEM:' line")
-    if status == K.BAD_TOKEN:
-        return f"column {col + 1} ('{name}') is not a number in row {shown!r}; expected a decimal number"
-    if status == K.NOT_INTEGER:
-        return f"column {col + 1} ('{name}') must be an integer; row {shown!r}"
-    if status == K.TOO_FEW:
-        return (f"row has {col} values; the header (line {header.first_row_line - 1}) names {len(columns)} columns: "
-                f"{shown!r}")
-    if status == K.TOO_MANY:
-        return (f"row has more values than the {len(columns)} columns the header (line {header.first_row_line - 1}) "
-                f"names: {shown!r}")
-    return f"cannot parse row {shown!r} (status {status})"  # pragma: no cover - every status is named above
 
 
 class DumpLayout:
@@ -98,44 +79,20 @@ class DumpLayout:
         """
         columns = self.columns
         index = self.index
-        n_cols = len(columns)
-        kind = np.full(n_cols, K.KIND_FLOAT, dtype=np.int64)
-        offset = np.zeros(n_cols, dtype=np.int64)
-        stride = np.ones(n_cols, dtype=np.int64)
-        fsize = 0
-        isize = 0
-        fviews = {}
-        iviews = {}
+        plan = RowPlan(len(columns), n, K.KIND_FLOAT)
         used = set()
 
         def vector(name, comps):
-            nonlocal fsize
-            fviews[name] = (fsize, len(comps))
-            for a, c in enumerate(comps):
-                k = index[c]
-                offset[k] = fsize + a
-                stride[k] = len(comps)
-                used.add(c)
-            fsize += n * len(comps)
+            plan.floats(name, [index[c] for c in comps], vector=True)
+            used.update(comps)
 
         def scalar_float(name, col):
-            nonlocal fsize
-            fviews[name] = (fsize, 0)
-            k = index[col]
-            offset[k] = fsize
-            stride[k] = 1
+            plan.floats(name, [index[col]], vector=False)
             used.add(col)
-            fsize += n
 
         def scalar_int(name, col):
-            nonlocal isize
-            iviews[name] = (isize, 0)
-            k = index[col]
-            kind[k] = K.KIND_INT
-            offset[k] = isize
-            stride[k] = 1
+            plan.integer(name, index[col])
             used.add(col)
-            isize += n
 
         coords = self.style[:3] if self.has_z else self.style[:2]
         vector("positions", coords)
@@ -160,21 +117,14 @@ class DumpLayout:
             if c in used:
                 continue
             if c in TEXT_COLUMNS:
-                kind[index[c]] = K.KIND_TEXT
+                plan.kind[index[c]] = K.KIND_TEXT
                 continue
             if c in INT_COLUMNS:
                 scalar_int(c, c)
             else:
                 scalar_float(c, c)
-        fout = np.empty(fsize, dtype=np.float64)
-        iout = np.empty(isize, dtype=np.int64)
-        views = {}
-        for name, (off, width) in fviews.items():
-            arr = fout[off:off + n * max(width, 1)]
-            views[name] = arr.reshape(n, width) if width else arr
-        for name, (off, _) in iviews.items():
-            views[name] = iout[off:off + n]
-        return kind, offset, stride, fout, iout, views
+        fout, iout = plan.allocate()
+        return plan.kind, plan.offset, plan.stride, fout, iout, plan.views(fout, iout)
 
 
 def _radius_lookup(radius, types, path, line):
@@ -201,8 +151,11 @@ def _radius_lookup(radius, types, path, line):
     return lut[types]
 
 
-class _DumpStream:
+class _DumpStream(FrameStream):
     """Iterator state for :func:`read_lammps_dump`."""
+
+    table = "ATOMS"
+    row_word = "atoms"
 
     def __init__(self, path, strict, frames, dim, radius, block_size):
         self.path = os.fspath(path)
@@ -216,63 +169,11 @@ class _DumpStream:
         self.truncated = False
         self._decided = None
 
-    def _truncated(self, message, line):
-        self.truncated = True
-        if self.strict:
-            raise FormatError(f"truncated file: {message}", self.path, line)
-        warnings.warn(TruncatedFileWarning(f"{self.path}, line {line}: truncated file: {message}; the complete "
-                                           f"frames before it were read"), stacklevel=3)
+    def _frame_columns(self, src, header):
+        return header.columns or _BARE_ATOM_COLUMNS.get(next_line_width(src), ())
 
-    def __iter__(self) -> Iterator[Snapshot]:
-        if self.selector.needs_count:
-            self.selector.resolve(count_frames(self.path, "ATOMS"))
-        else:
-            self.selector.resolve(None)
-        src = ByteSource(self.path, self.block_size)
-        layout = None
-        layout_columns = None
-        try:
-            k = 0
-            while not self.selector.finished(k):
-                try:
-                    header = read_header(src, "ATOMS")
-                except Truncated as exc:
-                    self._truncated(exc.message, exc.line)
-                    return
-                if header is None:
-                    if src.stream_truncated:
-                        self._truncated("the compressed stream ends before its end-of-stream marker (the last frame "
-                                        "may be incomplete)", src.line)
-                    return
-                columns = header.columns or _BARE_ATOM_COLUMNS.get(self._peek_width(src), ())
-                if columns != layout_columns:
-                    layout = DumpLayout(columns, self.path, header.first_row_line - 1)
-                    layout_columns = columns
-                if not self.selector.wants(k):
-                    skipped = src.skip_lines(header.n_rows)
-                    if skipped < header.n_rows:
-                        self._truncated(f"the frame at line {header.line} says {header.n_rows} atoms but the file "
-                                        f"ends after {skipped} rows", src.line)
-                        return
-                    k += 1
-                    continue
-                snap = self._frame(src, header, layout)
-                if snap is None:
-                    return
-                yield snap
-                snap = None   # drop our reference before parsing the next frame: one frame in memory
-                k += 1
-        finally:
-            src.close()
-
-    @staticmethod
-    def _peek_width(src):
-        # number of fields on the next line (bare 'ITEM: ATOMS' of old dumps)
-        if not src._ensure():
-            return 0
-        k = K.find_newline(src.buf, src.pos, src.limit)
-        stop = k if k >= 0 else src.end
-        return len(src.buf[src.pos:stop].tobytes().split())
+    def _new_plan(self, header, columns, previous):
+        return DumpLayout(columns, self.path, header.first_row_line - 1)
 
     def _frame(self, src: ByteSource, header: FrameHeader, layout: DumpLayout):
         n = header.n_rows
@@ -291,7 +192,7 @@ class _DumpStream:
                             f"rows", src.line)
             return None
         if status != K.OK:
-            raise FormatError(_status_message(status, col, layout.columns, text, n, row, header), self.path, src.line)
+            raise FormatError(status_message(status, col, layout.columns, text, n, row, header), self.path, src.line)
         return self._snapshot(header, layout, views, dim, n)
 
     def _snapshot(self, header, layout, views, dim, n):
@@ -390,25 +291,6 @@ class _DumpStream:
         if vel is not None and vel.shape[1] == 3 and np.any(vel[:, 2] != 0):
             return False
         return True
-
-
-def count_frames(path, table="ATOMS", block_size=1 << 23) -> int:
-    """Number of complete frames in a LAMMPS text dump, counting lines only (rows are not parsed)."""
-    src = ByteSource(path, block_size)
-    n = 0
-    try:
-        while True:
-            try:
-                header = read_header(src, table)
-            except Truncated:
-                return n
-            if header is None:
-                return n
-            if src.skip_lines(header.n_rows) < header.n_rows:
-                return n
-            n += 1
-    finally:
-        src.close()
 
 
 def read_lammps_dump(path, strict: bool = False, frames=None, *, dim: int | None = None, radius=None,

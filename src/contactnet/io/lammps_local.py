@@ -30,18 +30,16 @@ from __future__ import annotations
 
 import os
 import re
-import warnings
 from dataclasses import dataclass, field
 from typing import Iterator, Mapping
 
 import numpy as np
 
 from ..box import Box
-from ..errors import FormatError, TruncatedFileWarning, ValidationError
+from ..errors import FormatError, ValidationError
 from . import _lammps_kernels as K
-from ._lammps_source import ByteSource, Truncated
-from .lammps_dump import _status_message, count_frames
-from .lammps_header import FrameSelector, read_header
+from ._lammps_frames import FrameStream, RowPlan, next_line_width, status_message
+from .lammps_header import FrameSelector
 
 __all__ = ["read_lammps_local", "parse_column_map", "LammpsContactFrame", "VECTOR_FIELDS", "RECOMMENDED_COLUMNS",
            "RECOMMENDED_LAMMPS_COMMANDS"]
@@ -217,7 +215,12 @@ def _resolve(columns, header_cols, path, line):
     return out
 
 
-class _LocalStream:
+class _LocalStream(FrameStream):
+    """Iterator state for :func:`read_lammps_local`."""
+
+    table = "ENTRIES"
+    row_word = "entries"
+
     def __init__(self, path, columns, strict, frames, branch_convention, block_size):
         self.path = os.fspath(path)
         if columns is not None and not isinstance(columns, Mapping):
@@ -236,53 +239,14 @@ class _LocalStream:
         self.block_size = block_size
         self.truncated = False
 
-    def _truncated(self, message, line):
-        self.truncated = True
-        if self.strict:
-            raise FormatError(f"truncated file: {message}", self.path, line)
-        warnings.warn(TruncatedFileWarning(f"{self.path}, line {line}: truncated file: {message}; the complete "
-                                           f"frames before it were read"), stacklevel=3)
+    def _frame_columns(self, src, header):
+        return header.columns
 
-    def __iter__(self) -> Iterator[LammpsContactFrame]:
-        self.selector.resolve(count_frames(self.path, "ENTRIES") if self.selector.needs_count else None)
-        src = ByteSource(self.path, self.block_size)
-        resolved = None
-        header_cols = None
-        try:
-            k = 0
-            while not self.selector.finished(k):
-                try:
-                    header = read_header(src, "ENTRIES")
-                except Truncated as exc:
-                    self._truncated(exc.message, exc.line)
-                    return
-                if header is None:
-                    if src.stream_truncated:
-                        self._truncated("the compressed stream ends before its end-of-stream marker (the last frame "
-                                        "may be incomplete)", src.line)
-                    return
-                if header.columns != header_cols:
-                    if header_cols is not None and self.columns is not None:
-                        raise FormatError(f"the ENTRIES columns changed from {' '.join(header_cols)!r} to "
-                                          f"{' '.join(header.columns)!r}", self.path, header.first_row_line - 1)
-                    header_cols = header.columns
-                    resolved = self._plan_columns(header)
-                if not self.selector.wants(k):
-                    skipped = src.skip_lines(header.n_rows)
-                    if skipped < header.n_rows:
-                        self._truncated(f"the frame at line {header.line} says {header.n_rows} entries but the file "
-                                        f"ends after {skipped} rows", src.line)
-                        return
-                    k += 1
-                    continue
-                frame = self._frame(src, header, resolved)
-                if frame is None:
-                    return
-                yield frame
-                frame = None
-                k += 1
-        finally:
-            src.close()
+    def _new_plan(self, header, columns, previous):
+        if previous is not None and self.columns is not None:
+            raise FormatError(f"the ENTRIES columns changed from {' '.join(previous)!r} to "
+                              f"{' '.join(columns)!r}", self.path, header.first_row_line - 1)
+        return self._plan_columns(header)
 
     def _plan_columns(self, header):
         cols = header.columns
@@ -300,13 +264,8 @@ class _LocalStream:
 
     def _frame(self, src, header, mapping):
         n = header.n_rows
-        n_cols = len(header.columns) if header.columns else self._width(src)
-        kind = np.full(n_cols, K.KIND_SKIP, dtype=np.int64)
-        offset = np.zeros(n_cols, dtype=np.int64)
-        stride = np.ones(n_cols, dtype=np.int64)
-        fsize = 0
-        isize = 0
-        layout = {}
+        n_cols = len(header.columns) if header.columns else next_line_width(src)
+        plan = RowPlan(n_cols, n, K.KIND_SKIP)
         shared = {}
         for name, cols in mapping.items():
             for c in cols:
@@ -320,45 +279,20 @@ class _LocalStream:
                                   f"once", self.path, header.first_row_line - 1)
         for name, cols in mapping.items():
             if name in ("i", "j"):
-                c = cols[0]
-                kind[c] = K.KIND_INT
-                offset[c] = isize
-                layout[name] = ("i", isize, 0)
-                isize += n
-                continue
-            width = len(cols)
-            for a, c in enumerate(cols):
-                kind[c] = K.KIND_FLOAT
-                offset[c] = fsize + a
-                stride[c] = width
-            layout[name] = ("f", fsize, width if width > 1 or name in VECTOR_FIELDS else 0)
-            fsize += n * width
-        fout = np.empty(fsize, dtype=np.float64)
-        iout = np.empty(isize, dtype=np.int64)
-        status, row, col, text = src.parse_rows(n, kind, offset, stride, fout, iout)
+                plan.integer(name, cols[0])
+            else:
+                plan.floats(name, cols, vector=len(cols) > 1 or name in VECTOR_FIELDS)
+        fout, iout = plan.allocate()
+        status, row, col, text = src.parse_rows(n, plan.kind, plan.offset, plan.stride, fout, iout)
         if status == K.TRUNCATED:
             self._truncated(f"the frame at line {header.line} says {n} entries but the file ends after {row} complete "
                             f"rows", src.line)
             return None
         if status != K.OK:
             names = header.columns or tuple(f"column{k + 1}" for k in range(n_cols))
-            raise FormatError(_status_message(status, col, names, text, n, row, header, "entry"), self.path, src.line)
-        arrays = {}
-        for name, (where, off, width) in layout.items():
-            if where == "i":
-                arrays[name] = iout[off:off + n]
-            else:
-                arr = fout[off:off + n * max(width, 1)]
-                arrays[name] = arr.reshape(n, width) if width else arr
+            raise FormatError(status_message(status, col, names, text, n, row, header, "entry"), self.path, src.line)
+        arrays = plan.views(fout, iout)
         return self._convert(header, arrays)
-
-    @staticmethod
-    def _width(src):
-        if not src._ensure():
-            return 0
-        k = K.find_newline(src.buf, src.pos, src.limit)
-        stop = k if k >= 0 else src.end
-        return len(src.buf[src.pos:stop].tobytes().split())
 
     def _convert(self, header, arrays):
         ids_i = arrays.pop("i")
