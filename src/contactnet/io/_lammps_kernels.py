@@ -105,6 +105,21 @@ def _match_word(buf, pos, limit, word):
     return True
 
 
+@njit(inline="always")
+def _digit_run(buf, pos, m):
+    """Append the decimal digits at ``buf[pos]`` onwards to ``m``; returns ``(m, position of the first non-digit)``.
+
+    No bounds test: the buffer holds a non-digit at ``limit`` (module
+    notes).  ``m`` may wrap past 18 digits; the caller then re-parses.
+    """
+    while True:
+        d = np.int64(buf[pos]) - 48
+        if d < 0 or d > 9:
+            return m, pos
+        m = m * 10 + d
+        pos += 1
+
+
 _NAN = np.frombuffer(b"nan", dtype=np.uint8).copy()
 _INF = np.frombuffer(b"inf", dtype=np.uint8).copy()
 _INFINITY = np.frombuffer(b"infinity", dtype=np.uint8).copy()
@@ -145,25 +160,14 @@ def parse_float(buf, pos, limit, pow10, nan_word, inf_word, infinity_word):
         return (-np.inf if neg else np.inf), pos, 0
     # Digit runs end at a non-digit; the buffer always holds a newline or a
     # NUL sentinel at ``limit``, so the inner loops need no bounds test.
-    m = np.int64(0)
     digits_start = pos
-    while True:
-        d = np.int64(buf[pos]) - 48
-        if d < 0 or d > 9:
-            break
-        m = m * 10 + d
-        pos += 1
+    m, pos = _digit_run(buf, pos, np.int64(0))
     n_int = pos - digits_start
     n_frac = 0
     if pos < limit and buf[pos] == 46:
         pos += 1
         frac_start = pos
-        while True:
-            d = np.int64(buf[pos]) - 48
-            if d < 0 or d > 9:
-                break
-            m = m * 10 + d
-            pos += 1
+        m, pos = _digit_run(buf, pos, m)
         n_frac = pos - frac_start
     if n_int + n_frac == 0 or pos > limit:
         return 0.0, start, -1
