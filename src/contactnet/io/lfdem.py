@@ -155,6 +155,11 @@ class _Columns:
                 return entry[None]
         return None
 
+    def take(self, key, data):
+        """A copy of field ``key``'s columns of ``data``: (n,) for one column, else (n, n_components)."""
+        idx = list(self.fields[key].values())
+        return data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+
     def vector(self, name):
         """Columns of the x, y, z components of ``name`` (None where absent), or None."""
         entry = self.fields.get(name)
@@ -186,6 +191,16 @@ class _Parser:
         if line:
             self.lineno += 1
         return line
+
+    def _content_lines(self):
+        """The following non-blank lines, stripped, up to the end of the file (``self.lineno`` is each one's line)."""
+        while True:
+            line = self._readline()
+            if not line:
+                return
+            s = line.strip()
+            if s:
+                yield s
 
     def _read_header(self):
         in_columns = False
@@ -244,13 +259,7 @@ class _Parser:
                 self._pending = None
             rows = []
             first_row_line = None
-            while True:
-                line = self._readline()
-                if not line:
-                    break
-                s = line.strip()
-                if not s:
-                    continue
+            for s in self._content_lines():
                 if s.startswith("#"):
                     if rows:
                         self._pending = (s, self.lineno)
@@ -412,9 +421,7 @@ def _particle_frame(parser: _Parser, header: dict, data: np.ndarray, dim: int):
     for key, label in cols.order:
         if key in _PARTICLE_KNOWN or "mobiliz" in key or "mobilis" in key:
             continue
-        entry = cols.fields[key]
-        idx = [entry[c] for c in entry]
-        props[label] = data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+        props[label] = cols.take(key, data)
     uniq = np.unique(radii)
     if 1 <= len(uniq) <= 4:
         kw["species"] = np.searchsorted(uniq, radii)
@@ -518,9 +525,7 @@ def _contacts(parser: _Parser, data: np.ndarray, radii: np.ndarray, index_of, di
     for key, label in cols.order:
         if key in used or "mobiliz" in key or "mobilis" in key:
             continue
-        entry = cols.fields[key]
-        idx = [entry[c] for c in entry]
-        props[label] = data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+        props[label] = cols.take(key, data)
     try:
         return Contacts(i, j, properties=props, **kw)
     except ValidationError as exc:
@@ -716,13 +721,7 @@ def read_lfdem_data(data_path) -> dict:
         if line is not None:
             raise FormatError(f"unexpected header line {line[0]!r} after the column descriptions", parser.path,
                               line[1])
-        while True:
-            text = parser._readline()
-            if not text:
-                break
-            s = text.strip()
-            if not s:
-                continue
+        for s in parser._content_lines():
             if s.startswith("#"):
                 raise FormatError(f"unexpected comment line {s!r} among the data rows", parser.path,
                                   parser.lineno)
@@ -734,7 +733,5 @@ def read_lfdem_data(data_path) -> dict:
         parser.close()
     out = {}
     for key, label in parser.columns.order:
-        entry = parser.columns.fields[key]
-        idx = [entry[c] for c in entry]
-        out[label] = data[:, idx[0]].copy() if len(idx) == 1 else data[:, idx].copy()
+        out[label] = parser.columns.take(key, data)
     return out
