@@ -27,7 +27,9 @@ from it), so a plain group that the root does not hold yet is created in a
 copy of the file that atomically replaces it (the first analysis of a store
 copies the file once); later writes only rewrite that group's members in
 place, where an interrupted write can lose the plain ``analysis/`` copy, never
-the store's frames, series or tables.
+the store's frames, series or tables.  A store that the next writer rebuilds
+after a crash keeps its own ``analysis`` table but not the plain groups: write
+the table again to restore them.
 """
 
 from __future__ import annotations
