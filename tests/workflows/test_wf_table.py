@@ -151,6 +151,9 @@ def test_store_survives_a_kill_inside_the_plain_group_write(store_path, existing
     child = multiprocessing.get_context("fork").Process(target=_kill_inside_plain_write, args=(store_path,))
     child.start()
     child.join(60)
+    if child.is_alive():            # never leave a hung child behind a failed test
+        child.kill()
+        child.join()
     assert child.exitcode == -9
     _assert_same_frames(_frames(store_path), before)             # readable by a reader right after the kill
     with warnings.catch_warnings():
