@@ -199,7 +199,6 @@ def angular_histogram(branch, i, j, codes, n_species, state, has_state, n_bins, 
     component are skipped.  ``out`` (S (S + 1) / 2, n_bins) is accumulated.
     """
     n = branch.shape[0]
-    width = TWO_PI / n_bins
     half = n_bins // 2
     even = n_bins % 2 == 0
     for c in range(n):
@@ -209,21 +208,9 @@ def angular_histogram(branch, i, j, codes, n_species, state, has_state, n_bins, 
         by = branch[c, 1]
         if bx == 0.0 and by == 0.0:
             continue
-        theta = np.arctan2(by, bx)
-        if theta < 0.0:
-            theta += TWO_PI
-        k = np.int64(theta / width)
-        if k >= n_bins:
-            k = n_bins - 1
+        k, k2 = _bin_angle(bx, by, n_bins)
         if even:
-            k2 = (k + half) % n_bins
-        else:
-            t2 = theta + np.pi
-            if t2 >= TWO_PI:
-                t2 -= TWO_PI
-            k2 = np.int64(t2 / width)
-            if k2 >= n_bins:
-                k2 = n_bins - 1
+            k2 = (k + half) % n_bins      # exact: theta + pi is half the bins further on
         lo = codes[i[c]]
         hi = codes[j[c]]
         if lo > hi:
@@ -309,6 +296,20 @@ def _sorted_positions(positions, order):
 
 
 @njit
+def _pair_cells(positions, frac, n_cells, periodic):
+    """Set-up of every pair loop: :func:`cell_table` and the positions gathered in cell order."""
+    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    return cell_of, head, order, table, _sorted_positions(positions, order)
+
+
+@njit(inline="always")
+def _radial_bin(r2, inv_bin, n_r):
+    """Bin of distance ``sqrt(r2)`` among ``n_r`` bins of width ``1 / inv_bin`` (the last bin closed)."""
+    k = np.int64(np.sqrt(r2) * inv_bin)
+    return k if k < n_r else n_r - 1
+
+
+@njit
 def _bin_angle(dx, dy, n_theta):
     """Bins of the in-plane angles of ``(dx, dy)`` and of its reverse, over ``[0, 2 pi)``."""
     theta = np.arctan2(dy, dx)
@@ -336,9 +337,8 @@ def center_pairs(positions, frac, cell, periodic, n_cells, rcut, capacity):
     the output is incomplete and the caller retries with ``capacity = count``.
     """
     n = positions.shape[0]
-    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    cell_of, head, order, table, ps = _pair_cells(positions, frac, n_cells, periodic)
     n_off = table.shape[1]
-    ps = _sorted_positions(positions, order)
     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     out_i = np.empty(capacity, np.int64)
     out_j = np.empty(capacity, np.int64)
@@ -382,9 +382,8 @@ def pair_histogram(positions, frac, cell, periodic, n_cells, species, r_max, n_r
     is accumulated.
     """
     n = positions.shape[0]
-    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    cell_of, head, order, table, ps = _pair_cells(positions, frac, n_cells, periodic)
     n_off = table.shape[1]
-    ps = _sorted_positions(positions, order)
     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     rm2 = r_max * r_max
     inv_bin = n_r / r_max
@@ -407,9 +406,7 @@ def pair_histogram(positions, frac, cell, periodic, n_cells, species, r_max, n_r
                 r2 = dx * dx + dy * dy + dz * dz
                 if r2 >= rm2:
                     continue
-                kr = np.int64(np.sqrt(r2) * inv_bin)
-                if kr >= n_r:
-                    kr = n_r - 1
+                kr = _radial_bin(r2, inv_bin, n_r)
                 kq = species[q]
                 if n_theta == 1:
                     out[kp, kq, kr, 0] += 1.0
@@ -431,9 +428,8 @@ def pair_product_sums(positions, frac, cell, periodic, n_cells, fluct, mean, r_m
     ``num``, ``den``, ``cnt`` (n_r, n_theta) are accumulated.
     """
     n = positions.shape[0]
-    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    cell_of, head, order, table, ps = _pair_cells(positions, frac, n_cells, periodic)
     n_off = table.shape[1]
-    ps = _sorted_positions(positions, order)
     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     rm2 = r_max * r_max
     inv_bin = n_r / r_max
@@ -457,9 +453,7 @@ def pair_product_sums(positions, frac, cell, periodic, n_cells, fluct, mean, r_m
                 r2 = dx * dx + dy * dy + dz * dz
                 if r2 >= rm2:
                     continue
-                kr = np.int64(np.sqrt(r2) * inv_bin)
-                if kr >= n_r:
-                    kr = n_r - 1
+                kr = _radial_bin(r2, inv_bin, n_r)
                 ff = fp * fluct[q]
                 mm = mp * mean[q]
                 if n_theta == 1:
@@ -487,9 +481,8 @@ def layer_pair_sums(positions, frac, cell, periodic, n_cells, values, band, x_ma
     accumulated.
     """
     n = positions.shape[0]
-    cell_of, head, order, table = cell_table(frac, n_cells, periodic)
+    cell_of, head, order, table, ps = _pair_cells(positions, frac, n_cells, periodic)
     n_off = table.shape[1]
-    ps = _sorted_positions(positions, order)
     lx, ly, lz, xy, xz, yz, ilx, ily, ilz, px, py, pz = _geometry(cell, periodic)
     inv_w = n_x / x_max
     for sp in range(n):
