@@ -728,23 +728,21 @@ class SnapshotStore(TablesMixin):
 
     @staticmethod
     def _snapshot_arrays(snap: Snapshot):
+        """``(kind, name, key, array)`` for every field the frame holds: attributes, then keyed mappings."""
         out = []
-        for name in _PARTICLE_FIELDS:
-            value = getattr(snap, name)
-            if value is not None:
-                out.append(("particle", name, None, np.ascontiguousarray(value)))
-        for key, value in snap.properties.items():
-            out.append(("particle", "properties", str(key), np.ascontiguousarray(value)))
-        for key, value in snap.stresslets.items():
-            out.append(("particle", "stresslets", str(key), np.ascontiguousarray(value)))
-        if snap.contacts is not None:
-            c = snap.contacts
-            for name in _CONTACT_FIELDS:
-                value = getattr(c, name)
+
+        def collect(kind, obj, names, mappings):
+            for name in names:
+                value = getattr(obj, name)
                 if value is not None:
-                    out.append(("contact", name, None, np.ascontiguousarray(value)))
-            for key, value in c.properties.items():
-                out.append(("contact", "properties", str(key), np.ascontiguousarray(value)))
+                    out.append((kind, name, None, np.ascontiguousarray(value)))
+            for name in mappings:
+                for key, value in getattr(obj, name).items():
+                    out.append((kind, name, str(key), np.ascontiguousarray(value)))
+
+        collect("particle", snap, _PARTICLE_FIELDS, ("properties", "stresslets"))
+        if snap.contacts is not None:
+            collect("contact", snap.contacts, _CONTACT_FIELDS, ("properties",))
         return out
 
     @staticmethod
