@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._validation import as_float_array
 from ..errors import ValidationError
 from ..snapshot import Snapshot
 
@@ -108,3 +109,43 @@ def check_cutoff(box, cutoff: float, name: str) -> None:
         raise ValidationError(
             f"'{name}' = {cutoff:g} exceeds half the box width {0.5 * spacing[a]:g} along axis {a}; the minimum "
             "image is not unique beyond it (use a smaller value)", name=name)
+
+
+def half_box(box) -> float:
+    """Half the smallest periodic plane spacing (the largest separation with a unique minimum image).
+
+    A box without periodic axes gives its largest plane spacing.
+    """
+    spacing = box.plane_spacings()
+    return float(0.5 * spacing[box.periodic].min() if box.periodic.any() else spacing.max())
+
+
+def check_bins(n_r, n_theta):
+    """``(int(n_r), int(n_theta))``, both at least 1."""
+    n_r, n_theta = int(n_r), int(n_theta)
+    if n_r < 1 or n_theta < 1:
+        raise ValidationError(f"n_r and n_theta must be >= 1 (got {n_r}, {n_theta})", name="n_r")
+    return n_r, n_theta
+
+
+def check_integer(value, name: str, minimum: int) -> int:
+    """``value`` as an int, refusing bools, non-integers and values below ``minimum`` (0 or 1)."""
+    if isinstance(value, bool) or int(value) != value or int(value) < minimum:
+        what = "non-negative" if minimum == 0 else "positive"
+        raise ValidationError(f"'{name}' must be a {what} integer (got {value!r})", name=name)
+    return int(value)
+
+
+def square_tensor(tensor, name: str) -> np.ndarray:
+    """A finite (2, 2) or (3, 3) float64 array, or a ValidationError naming ``name``."""
+    t = as_float_array(tensor, name, (None, None))
+    if t.shape[0] != t.shape[1] or t.shape[0] not in (2, 3):
+        raise ValidationError(f"array '{name}' has shape {t.shape}; expected (2, 2) or (3, 3)", name=name)
+    return t
+
+
+def shell_volumes(r_edges, d: int) -> np.ndarray:
+    """Volume (area in 2D) of each spherical shell between consecutive ``r_edges``."""
+    if d == 2:
+        return np.pi * (r_edges[1:] ** 2 - r_edges[:-1] ** 2)
+    return 4.0 / 3.0 * np.pi * (r_edges[1:] ** 3 - r_edges[:-1] ** 3)

@@ -9,7 +9,7 @@ import numpy as np
 from .._validation import as_float_array, check_scalar
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_cutoff, check_snapshot, pair_grid
+from ._common import check_cutoff, check_integer, check_snapshot, pair_grid
 
 __all__ = ["NeighbourList", "neighbour_list", "BondOrder", "bond_order", "steinhardt", "hexatic",
            "REFERENCE_Q4_Q6", "classify_structure", "STRUCTURE_NAMES"]
@@ -122,12 +122,6 @@ class BondOrder:
     qlm: np.ndarray
 
 
-def _check_l(l) -> int:
-    if isinstance(l, bool) or int(l) != l or int(l) < 0:
-        raise ValidationError(f"'l' must be a non-negative integer (got {l!r})", name="l")
-    return int(l)
-
-
 def bond_order(snapshot, l: int = 6, cutoff: float | None = None, neighbours: NeighbourList | None = None) -> BondOrder:
     """Steinhardt ``q_l``, Eslami et al.'s ``q~_l`` and their shell averages for every particle (3D).
 
@@ -178,7 +172,7 @@ def bond_order(snapshot, l: int = 6, cutoff: float | None = None, neighbours: Ne
     if snapshot.dim != 3:
         raise ValidationError("Steinhardt q_l needs a 3D snapshot; use contactnet.fabric.hexatic in 2D",
                               name="positions")
-    l = _check_l(l)
+    l = check_integer(l, "l", 0)
     nl = neighbours if neighbours is not None else neighbour_list(snapshot, cutoff)
     n = snapshot.n_particles
     if nl.indptr.shape != (n + 1,):
@@ -344,11 +338,10 @@ def hexatic(snapshot, cutoff: float | None = None, k: int = 6) -> np.ndarray:
     snapshot = check_snapshot(snapshot, "hexatic")
     if snapshot.dim != 2:
         raise ValidationError("hexatic order needs a 2D snapshot; use steinhardt in 3D", name="positions")
-    if isinstance(k, bool) or int(k) != k or int(k) < 1:
-        raise ValidationError(f"'k' must be a positive integer (got {k!r})", name="k")
+    k = check_integer(k, "k", 1)
     nl = neighbour_list(snapshot, cutoff)
     n = snapshot.n_particles
     re = np.empty(n)
     im = np.empty(n)
-    _kernels.psi_k(nl.indptr, nl.vectors, int(k), re, im)
+    _kernels.psi_k(nl.indptr, nl.vectors, k, re, im)
     return re + 1j * im

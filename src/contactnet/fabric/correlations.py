@@ -10,7 +10,7 @@ from .._validation import as_float_array, check_scalar
 from ..box import Box
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_cutoff, check_snapshot, fractional_wrapped, pair_grid
+from ._common import check_bins, check_cutoff, check_snapshot, fractional_wrapped, half_box, pair_grid, shell_volumes
 from .stress import particle_stresslets
 
 __all__ = ["StressCorrelation", "stress_correlation", "stress_correlation_from_arrays", "particle_stress_values",
@@ -248,12 +248,9 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
     d = boxes[0].dim
     if positions.shape[2] != d:
         raise ValidationError(f"array 'positions' has {positions.shape[2]} columns; the box is {d}D", name="positions")
-    n_r, n_theta = int(n_r), int(n_theta)
-    if n_r < 1 or n_theta < 1:
-        raise ValidationError(f"n_r and n_theta must be >= 1 (got {n_r}, {n_theta})", name="n_r")
+    n_r, n_theta = check_bins(n_r, n_theta)
     if r_max is None:
-        r_max = min(0.5 * b.plane_spacings()[b.periodic].min() if b.periodic.any() else b.plane_spacings().max()
-                    for b in boxes)
+        r_max = min(half_box(b) for b in boxes)
     r_max = check_scalar(r_max, "r_max", positive=True)
     r_min = check_scalar(r_min, "r_min", nonnegative=True)
     for b in boxes:
@@ -288,10 +285,7 @@ def stress_correlation_from_arrays(positions, values, boxes, r_max: float | None
         s_theta = np.where(empty, np.nan, num / den)
         s = np.where(cnt.sum(1) < 0.5, np.nan, num.sum(1) / den.sum(1))
     centres = 0.5 * (r_edges[1:] + r_edges[:-1])
-    if d == 2:
-        shell = np.pi * (r_edges[1:] ** 2 - r_edges[:-1] ** 2)
-    else:
-        shell = 4.0 / 3.0 * np.pi * (r_edges[1:] ** 3 - r_edges[:-1] ** 3)
+    shell = shell_volumes(r_edges, d)
     inside = (centres >= r_min) & np.isfinite(s)
     chi = float(np.sum(s[inside] * shell[inside]) / np.sum(shell[inside])) if inside.any() else float("nan")
     return StressCorrelation(r_edges, centres, np.linspace(0, 2 * np.pi, n_theta + 1), s, s_theta, cnt, chi, mean, t)

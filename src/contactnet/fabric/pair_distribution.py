@@ -10,7 +10,8 @@ import numpy as np
 from .._validation import check_scalar
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_cutoff, check_snapshot, pair_grid, pair_names, species_labels
+from ._common import (check_bins, check_cutoff, check_snapshot, half_box, pair_grid, pair_names, shell_volumes,
+                      species_labels)
 
 __all__ = ["PairDistribution", "pair_distribution"]
 
@@ -101,14 +102,9 @@ def pair_distribution(snapshot, r_max: float | None = None, n_r: int = 100, n_th
     if n < 2:
         raise ValidationError("pair_distribution needs at least two particles", name="positions")
     box = snapshot.box
-    n_r = int(n_r)
-    n_theta = int(n_theta)
-    if n_r < 1 or n_theta < 1:
-        raise ValidationError(f"n_r and n_theta must be >= 1 (got {n_r}, {n_theta})", name="n_r")
-    spacing = box.plane_spacings()
+    n_r, n_theta = check_bins(n_r, n_theta)
     if r_max is None:
-        half = 0.5 * spacing[box.periodic].min() if box.periodic.any() else spacing.max()
-        r_max = min(half, 20.0 * float(snapshot.radii.mean()))
+        r_max = min(half_box(box), 20.0 * float(snapshot.radii.mean()))
     r_max = check_scalar(r_max, "r_max", positive=True)
     check_cutoff(box, r_max, "r_max")
     codes, names = species_labels(snapshot)
@@ -117,12 +113,7 @@ def pair_distribution(snapshot, r_max: float | None = None, n_r: int = 100, n_th
     _kernels.pair_histogram(*pair_grid(box, snapshot.positions, r_max), codes, r_max, n_r, n_theta, out)
     r_edges = np.linspace(0.0, r_max, n_r + 1)
     t_edges = np.linspace(0.0, 2 * np.pi, n_theta + 1)
-    d = box.dim
-    if d == 2:
-        shell = np.pi * (r_edges[1:] ** 2 - r_edges[:-1] ** 2)
-    else:
-        shell = 4.0 / 3.0 * np.pi * (r_edges[1:] ** 3 - r_edges[:-1] ** 3)
-    bin_volume = shell[:, None] / n_theta
+    bin_volume = shell_volumes(r_edges, box.dim)[:, None] / n_theta
     volume = box.volume
     n_of = np.bincount(codes, minlength=n_s).astype(float)
     g, g_theta, counts = {}, {}, {}

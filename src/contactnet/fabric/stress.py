@@ -10,7 +10,7 @@ import numpy as np
 from .._validation import as_float_array
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_snapshot
+from ._common import check_snapshot, square_tensor
 
 __all__ = ["StressParts", "stress_parts", "stress_tensor", "particle_stresslets", "StressInvariants",
            "stress_invariants", "StressHistogram", "stress_histogram", "stress_fractions"]
@@ -341,9 +341,7 @@ def stress_invariants(sigma) -> StressInvariants:
     ``shear`` uses the symmetric part because tangential forces make the
     pair-force stress slightly asymmetric.
     """
-    s = as_float_array(sigma, "sigma", (None, None))
-    if s.shape[0] != s.shape[1] or s.shape[0] not in (2, 3):
-        raise ValidationError(f"array 'sigma' has shape {s.shape}; expected (2, 2) or (3, 3)", name="sigma")
+    s = square_tensor(sigma, "sigma")
     d = s.shape[0]
     n2 = float(s[1, 1] - s[2, 2]) if d == 3 else float("nan")
     return StressInvariants(float(-np.trace(s) / d), float(0.5 * (s[0, 1] + s[1, 0])), float(s[0, 0] - s[1, 1]), n2)

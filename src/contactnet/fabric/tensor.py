@@ -6,10 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import as_float_array
 from ..errors import ValidationError
 from . import _kernels
-from ._common import check_snapshot
+from ._common import check_snapshot, square_tensor
 
 _EMPTY = np.empty(0)
 _EMPTY_INT = np.empty(0, np.int64)
@@ -119,9 +118,7 @@ class FabricEigen:
 
 
 def _symmetric(tensor, name="tensor") -> np.ndarray:
-    t = as_float_array(tensor, name, (None, None))
-    if t.shape[0] != t.shape[1] or t.shape[0] not in (2, 3):
-        raise ValidationError(f"array '{name}' has shape {t.shape}; expected (2, 2) or (3, 3)", name=name)
+    t = square_tensor(tensor, name)
     return 0.5 * (t + t.T)
 
 
