@@ -10,14 +10,18 @@ from contactnet.fabric import (_kernels, particle_stress_values, particle_stress
 from contactnet.fabric._common import pair_grid
 
 
+def _random_frame(seed, d, tilt, n):
+    """A random generator, box lengths, a sheared periodic box and n uniform positions in it."""
+    rng = np.random.default_rng(seed)
+    L = np.array([9.0, 8.0] if d == 2 else [7.0, 6.0, 6.5])
+    return rng, L, Box(L, tilt=tilt), rng.uniform(0, 1, (n, d)) * L
+
+
 @settings(max_examples=20, deadline=None)
 @given(st.integers(0, 10**6), st.sampled_from([2, 3]), st.floats(-6.0, 6.0))
 def test_pair_product_kernel_matches_naive(seed, d, tilt):
-    rng = np.random.default_rng(seed)
-    L = np.array([9.0, 8.0] if d == 2 else [7.0, 6.0, 6.5])
-    box = Box(L, tilt=tilt)
+    rng, L, box, pos = _random_frame(seed, d, tilt, 60)
     n = 60
-    pos = rng.uniform(0, 1, (n, d)) * L
     fluct, mean = rng.normal(size=n), rng.uniform(0.5, 2.0, n)
     r_max = 0.5 * box.plane_spacings().min()
     num, den, cnt = (np.zeros((6, 1)) for _ in range(3))
@@ -86,11 +90,8 @@ def test_stress_correlation_from_snapshots():
 @settings(max_examples=15, deadline=None)
 @given(st.integers(0, 10**6), st.sampled_from([2, 3]), st.floats(-6.0, 6.0))
 def test_layer_kernel_matches_naive(seed, d, tilt):
-    rng = np.random.default_rng(seed)
-    L = np.array([9.0, 8.0] if d == 2 else [7.0, 6.0, 6.5])
-    box = Box(L, tilt=tilt)
+    rng, L, box, pos = _random_frame(seed, d, tilt, 80)
     n = 80
-    pos = rng.uniform(0, 1, (n, d)) * L
     vals = rng.normal(size=n)
     band = 1.1
     num, cnt = np.zeros(7), np.zeros(7)
