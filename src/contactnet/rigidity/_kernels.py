@@ -279,6 +279,48 @@ def _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last):
 
 
 @njit
+def _search_workspace(n, n_copies, k):
+    """Pebble-search state and scratch shared by both games, every node holding ``k`` free pebbles.
+
+    Returns ``(parent, free, outc, out_edge, tail_i, mem_next, stamp, counter,
+    det_stamp, det_state, det_counter, stack_node, stack_pos, buf, visit)``;
+    ``parent`` starts as the identity (no node contracted).
+    """
+    parent = np.arange(n)
+    free = np.full(n, k, np.int64)
+    outc = np.zeros(n, np.int64)
+    out_edge = np.full((n, max(k, 1)), -1, np.int64)
+    tail_i = np.zeros(n_copies, np.bool_)
+    mem_next = np.full(n, -1, np.int64)
+    stamp = np.zeros(n, np.int64)
+    counter = np.zeros(1, np.int64)
+    det_stamp = np.zeros(n, np.int64)
+    det_state = np.zeros(n, np.int64)
+    det_counter = np.zeros(1, np.int64)
+    stack_node = np.empty(n + 1, np.int64)
+    stack_pos = np.empty(n + 1, np.int64)
+    buf = np.empty(n + 1, np.int64)
+    visit = np.empty(n + 1, np.int64)
+    return (parent, free, outc, out_edge, tail_i, mem_next, stamp, counter, det_stamp, det_state, det_counter,
+            stack_node, stack_pos, buf, visit)
+
+
+@njit
+def _accept(c, a, b, free, outc, out_edge, tail_i):
+    """Cover the accepted copy ``c`` (nodes ``a``, ``b``) with a pebble of ``a``, or of ``b`` when ``a`` has none."""
+    if free[a] > 0:
+        tail_i[c] = True
+        out_edge[a, outc[a]] = c
+        outc[a] += 1
+        free[a] -= 1
+    else:
+        tail_i[c] = False
+        out_edge[b, outc[b]] = c
+        outc[b] += 1
+        free[b] -= 1
+
+
+@njit
 def lower_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, root_out, free_out):
     """(k, l) component pebble game for ``0 <= l <= k`` with contracted components.
 
@@ -318,50 +360,28 @@ def lower_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, root_out, free_o
     independent copy inside it triggered a contraction.
     """
     n_copies = ci.shape[0]
-    parent = np.arange(n)
+    (parent, free, outc, out_edge, tail_i, mem_next, stamp, counter, det_stamp, det_state, det_counter,
+     stack_node, stack_pos, buf, visit) = _search_workspace(n, n_copies, k)
     size = np.ones(n, np.int64)
-    free = np.full(n, k, np.int64)
-    outc = np.zeros(n, np.int64)
-    out_edge = np.full((n, max(k, 1)), -1, np.int64)
-    tail_i = np.zeros(n_copies, np.bool_)
-    mem_next = np.full(n, -1, np.int64)
     mem_last = np.arange(n)
-    stamp = np.zeros(n, np.int64)
-    counter = np.zeros(1, np.int64)
-    det_stamp = np.zeros(n, np.int64)
-    det_state = np.zeros(n, np.int64)
-    det_counter = np.zeros(1, np.int64)
-    stack_node = np.empty(n + 1, np.int64)
-    stack_pos = np.empty(n + 1, np.int64)
-    buf = np.empty(n + 1, np.int64)
-    visit = np.empty(n + 1, np.int64)
     for c in range(n_copies):
         indep[c] = False
         a = _find(parent, ci[c])
         b = _find(parent, cj[c])
         if a == b:
             continue
-        if not _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
+        if _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
+                   stack_pos):
+            indep[c] = True
+            _accept(c, a, b, free, outc, out_edge, tail_i)
+            if free[a] + free[b] > l:
+                continue
+            if _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
                        stack_pos):
-            m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
-            _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
-            continue
-        indep[c] = True
-        if free[a] > 0:
-            tail_i[c] = True
-            out_edge[a, outc[a]] = c
-            outc[a] += 1
-            free[a] -= 1
-        else:
-            tail_i[c] = False
-            out_edge[b, outc[b]] = c
-            outc[b] += 1
-            free[b] -= 1
-        if free[a] + free[b] <= l:
-            if not _gather(a, b, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
-                           stack_pos):
-                m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
-                _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
+                continue
+        # rejected, or just accepted and now tight: the reach of the ends is a closed tight set
+        m = _reach(a, b, parent, outc, out_edge, ci, cj, tail_i, stamp, counter, buf, stack_node)
+        _merge(buf, m, l, parent, size, free, outc, mem_next, mem_last)
     # completion: every maximal component holds a node contracted above (the last independent copy
     # inside it triggered a contraction), so one detection per contracted node finds them all
     done = np.zeros(n, np.bool_)
@@ -445,21 +465,9 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
     worst case is O(N * E) (the lower-range kernel has no such cost).
     """
     n_copies = ci.shape[0]
-    parent = np.arange(n)  # never merged: searches reuse the contracted-graph routines
-    free = np.full(n, k, np.int64)
-    outc = np.zeros(n, np.int64)
-    out_edge = np.full((n, k), -1, np.int64)
-    tail_i = np.zeros(n_copies, np.bool_)
-    mem_next = np.full(n, -1, np.int64)
-    stamp = np.zeros(n, np.int64)
-    counter = np.zeros(1, np.int64)
-    det_stamp = np.zeros(n, np.int64)
-    det_state = np.zeros(n, np.int64)
-    det_counter = np.zeros(1, np.int64)
-    stack_node = np.empty(n + 1, np.int64)
-    stack_pos = np.empty(n + 1, np.int64)
-    buf = np.empty(n + 1, np.int64)
-    visit = np.empty(n + 1, np.int64)
+    # parent is never merged here: the searches reuse the contracted-graph routines
+    (parent, free, outc, out_edge, tail_i, mem_next, stamp, counter, det_stamp, det_state, det_counter,
+     stack_node, stack_pos, buf, visit) = _search_workspace(n, n_copies, k)
     n_comp_max = n_copies + 1
     cparent = np.arange(n_comp_max)
     cstamp = np.full(n_comp_max, -1, np.int64)
@@ -487,16 +495,7 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
                            stack_pos)
         if accepted:
             indep[c] = True
-            if free[u] > 0:
-                tail_i[c] = True
-                out_edge[u, outc[u]] = c
-                outc[u] += 1
-                free[u] -= 1
-            else:
-                tail_i[c] = False
-                out_edge[v, outc[v]] = c
-                outc[v] += 1
-                free[v] -= 1
+            _accept(c, u, v, free, outc, out_edge, tail_i)
             if free[u] + free[v] > l:
                 continue
             if _gather(u, v, l + 1, parent, free, outc, out_edge, ci, cj, tail_i, stamp, counter, stack_node,
