@@ -33,7 +33,7 @@ CAN_REACH_PEBBLE = 2
 
 @njit
 def _find(parent, x):
-    """Root of ``x`` with path halving (no recursion)."""
+    """Root of ``x`` with path halving (no recursion): nodes of the lower range, components of the upper."""
     while parent[x] != x:
         parent[x] = parent[parent[x]]
         x = parent[x]
@@ -411,22 +411,14 @@ def lower_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, root_out, free_o
 
 
 @njit
-def _cfind(cparent, x):
-    while cparent[x] != x:
-        cparent[x] = cparent[cparent[x]]
-        x = cparent[x]
-    return x
-
-
-@njit
 def _shared_component(u, v, lst_head, pool_comp, pool_next, cparent):
     """A component containing both ``u`` and ``v``, or -1 (scans the two short lists)."""
     e = lst_head[u]
     while e >= 0:
-        r = _cfind(cparent, pool_comp[e])
+        r = _find(cparent, pool_comp[e])
         f = lst_head[v]
         while f >= 0:
-            if _cfind(cparent, pool_comp[f]) == r:
+            if _find(cparent, pool_comp[f]) == r:
                 return r
             f = pool_next[f]
         e = pool_next[e]
@@ -512,7 +504,7 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
         for q in range(m):
             e = lst_head[buf[q]]
             while e >= 0:
-                rr = _cfind(cparent, pool_comp[e])
+                rr = _find(cparent, pool_comp[e])
                 if rr != cn:
                     if cstamp[rr] != cn:
                         cstamp[rr] = cn
@@ -527,7 +519,7 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
             e = lst_head[x]
             while e >= 0:
                 nxt = pool_next[e]
-                if _cfind(cparent, pool_comp[e]) == cn:
+                if _find(cparent, pool_comp[e]) == cn:
                     if prev < 0:
                         lst_head[x] = nxt
                     else:
@@ -550,7 +542,7 @@ def upper_range_game(n, ci, cj, k, l, inc_ptr, inc_copy, indep, label_out, free_
             label_out[c] = cn
     for c in range(n_copies):
         if label_out[c] >= 0:
-            label_out[c] = _cfind(cparent, label_out[c])
+            label_out[c] = _find(cparent, label_out[c])
     for x in range(n):
         free_out[x] = free[x]
 
