@@ -116,9 +116,16 @@ def test_states_from_mu():
         assert np.all(ratio <= 1 + 2e-5)
         assert np.all(ratio[state == 1] > 1 - 1e-4) and np.all(ratio[state == 2] < 1 - 1e-4)
         assert (state == 1).sum() > 10 and (state == 2).sum() > 100
-    assert all(s.contacts.state is None for s in read_lammps(ATOMS, CONTACTS, RECOMMENDED_COLUMNS))
     inf = next(iter(read_lammps(ATOMS, CONTACTS, RECOMMENDED_COLUMNS, mu=np.inf)))
     assert set(np.unique(inf.contacts.state)) == {0, 2}
+    # without mu the zero-force neighbour pairs are still not contacts: states as for mu = inf
+    for no_mu, with_inf in zip(read_lammps(ATOMS, CONTACTS, RECOMMENDED_COLUMNS),
+                               read_lammps(ATOMS, CONTACTS, RECOMMENDED_COLUMNS, mu=np.inf)):
+        np.testing.assert_array_equal(no_mu.contacts.state, with_inf.contacts.state)
+        assert (no_mu.contacts.state == 0).sum() > 50
+    # without forces the state stays unknown
+    ids_only = next(iter(read_lammps(ATOMS, CONTACTS, {"i": "c_prop[1]", "j": "c_prop[2]"})))
+    assert ids_only.contacts.state is None
     zero = next(iter(read_lammps(ATOMS, CONTACTS, RECOMMENDED_COLUMNS, mu=0.0)))
     assert set(np.unique(zero.contacts.state)) == {0, 3}
     with pytest.raises(ValidationError):

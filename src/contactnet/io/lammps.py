@@ -84,6 +84,10 @@ def join_contacts(snapshot: Snapshot, frame: LammpsContactFrame, mu=None, atoms_
     mu : float, optional
         Friction coefficient: states by :func:`contactnet.classify_contacts`
         (zero-force pairs -> 0, sliding -> 1, non-sliding -> 2, mu = 0 -> 3).
+        Without ``mu``, when the file gives both normal and tangential
+        forces, zero-force pairs still get state 0 and every other pair
+        state 2 (nothing slides, the ``mu -> inf`` limit); without forces
+        the state stays unknown (``None``).
     atoms_path : str, optional
         For messages.
     check_branch : bool
@@ -195,6 +199,11 @@ def join_contacts(snapshot: Snapshot, frame: LammpsContactFrame, mu=None, atoms_
         contacts = Contacts(i, j, normal_force=fn, tangential_force=ft, branch=br, properties=props)
         if mu is not None:
             contacts = classify_contacts(contacts, mu, eps)
+        elif fn is not None and ft is not None:
+            # pair/local also lists pairs inside the cut-off that do not touch (zero force): without mu,
+            # they become state 0 and every touching pair non-sliding (the mu -> inf limit, SPEC.md
+            # section 1), instead of all listed pairs counting as contacts
+            contacts = classify_contacts(contacts, np.inf, eps)
         return snapshot.replace(contacts=contacts)
     except ValidationError as exc:
         if getattr(exc, "name", None) == "mu":
@@ -220,8 +229,10 @@ def read_lammps(atoms_path, contacts_path, columns=None, mu=None, strict: bool =
     mu : float, optional
         Friction coefficient; when given, contact states come from
         :func:`contactnet.classify_contacts` (pairs carrying no force -- in the
-        neighbour cut-off but not touching -- become state 0).  Without it
-        ``contacts.state`` is None and the zero-force pairs are still listed.
+        neighbour cut-off but not touching -- become state 0).  Without it,
+        when the file gives normal and tangential forces, the zero-force pairs
+        still get state 0 and every touching pair state 2 (the ``mu -> inf``
+        limit: nothing slides); without forces ``contacts.state`` is None.
     strict : bool
         Raise on a truncated last frame of either file instead of warning.
     frames : int or slice, optional
