@@ -184,25 +184,40 @@ def pair_force_rhs(n, i, j, normals, radii, normal_mag, tangential, out):
 
 
 @njit
+def _pair_velocity(a, b, shear_y, q, rate, v):
+    """Generalised velocity ``(U_a, Omega_a, U_b, Omega_b)`` of pair (a, b) into ``v`` (6,): the
+    non-affine ``q`` (3N,) plus ``rate`` times the Lees-Edwards affine motion seen from ``a``
+    (x velocity ``rate * shear_y`` of ``b``, ``shear_y`` the branch's y component; spin ``-rate / 2``)."""
+    v[0] = q[3 * a]
+    v[1] = q[3 * a + 1]
+    v[2] = q[3 * a + 2] - 0.5 * rate
+    v[3] = q[3 * b] + rate * shear_y
+    v[4] = q[3 * b + 1]
+    v[5] = q[3 * b + 2] - 0.5 * rate
+
+
+@njit
+def _block_force(blocks, p, v, out):
+    """Force ON i of pair ``p``, ``-(blocks[p] @ v)[:2]``, into ``out`` (2,)."""
+    for r in range(2):
+        acc = 0.0
+        for c in range(6):
+            acc += blocks[p, r, c] * v[c]
+        out[r] = -acc
+
+
+@njit
 def pair_lubrication_forces(i, j, branch, blocks, q, rate, out):
     """Lubrication (+dashpot) force ON i BY j, shape (M, 2), for velocities
     ``q`` (non-affine part, (3N,)) plus ``rate`` times the affine motion."""
     m = i.shape[0]
     v = np.empty(6)
+    f = np.empty(2)
     for p in range(m):
-        a = i[p]
-        b = j[p]
-        v[0] = q[3 * a]
-        v[1] = q[3 * a + 1]
-        v[2] = q[3 * a + 2] - 0.5 * rate
-        v[3] = q[3 * b] + rate * branch[p, 1]
-        v[4] = q[3 * b + 1]
-        v[5] = q[3 * b + 2] - 0.5 * rate
-        for r in range(2):
-            acc = 0.0
-            for c in range(6):
-                acc += blocks[p, r, c] * v[c]
-            out[p, r] = -acc
+        _pair_velocity(i[p], j[p], branch[p, 1], q, rate, v)
+        _block_force(blocks, p, v, f)
+        out[p, 0] = f[0]
+        out[p, 1] = f[1]
 
 
 @njit
@@ -362,17 +377,8 @@ def stress_parts(i, j, branch, normals, blocks, q_h, q_c, q_r, fn_spring, ft, fr
             else:
                 q = q_r
                 rate = 0.0
-            v[0] = q[3 * a]
-            v[1] = q[3 * a + 1]
-            v[2] = q[3 * a + 2] - 0.5 * rate
-            v[3] = q[3 * b] + rate * by
-            v[4] = q[3 * b + 1]
-            v[5] = q[3 * b + 2] - 0.5 * rate
-            for r in range(2):
-                acc = 0.0
-                for c in range(6):
-                    acc += blocks[p, r, c] * v[c]
-                f[r] = -acc
+            _pair_velocity(a, b, by, q, rate, v)
+            _block_force(blocks, p, v, f)
             if part == 1:
                 f[0] += -fn_spring[p] * nx + ft[p, 0]
                 f[1] += -fn_spring[p] * ny + ft[p, 1]
@@ -399,24 +405,18 @@ def pair_outputs(i, j, branch, normals, blocks, q, rate, gamma, radii, in_contac
     m = i.shape[0]
     v = np.empty(6)
     d = np.empty(2)
+    f = np.empty(2)
     slide_max = 0.0
     for p in range(m):
         a = i[p]
         b = j[p]
-        v[0] = q[3 * a]
-        v[1] = q[3 * a + 1]
-        v[2] = q[3 * a + 2] - 0.5 * rate
-        v[3] = q[3 * b] + rate * branch[p, 1]
-        v[4] = q[3 * b + 1]
-        v[5] = q[3 * b + 2] - 0.5 * rate
+        _pair_velocity(a, b, branch[p, 1], q, rate, v)
         nx = normals[p, 0]
         ny = normals[p, 1]
         _dashpot_force(a, b, branch[p, 1], nx, ny, gamma[p], q, rate, d)
+        _block_force(blocks, p, v, f)
         for r in range(2):
-            acc = 0.0
-            for c in range(6):
-                acc += blocks[p, r, c] * v[c]
-            lub_out[p, r] = -acc - d[r]
+            lub_out[p, r] = f[r] - d[r]
         fn_dash_out[p] = -(d[0] * nx + d[1] * ny)
         if in_contact[p]:
             tx = -ny
