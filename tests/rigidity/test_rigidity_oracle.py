@@ -34,12 +34,17 @@ def states_for(p, seed):
     return [2] * int(round(10 * p)) + [1] * int(round(10 * (1 - p))) + ([0, 3] if rng.random() < 0.5 else [])
 
 
+def frictional_case(net):
+    """The open frictional network drawn by ``networks`` and its rigid clusters; returns (snapshot, result, seed)."""
+    nx, seed, p = net
+    s = open_network(nx, 4, states_for(p, seed), seed)
+    return s, rigid_clusters(s), seed
+
+
 @settings(max_examples=25, deadline=None)
 @given(networks)
 def test_frictional_rank_and_rigid_motion_of_clusters(net):
-    nx, seed, p = net
-    s = open_network(nx, 4, states_for(p, seed), seed)
-    r = rigid_clusters(s)
+    s, r, seed = frictional_case(net)
     c = s.contacts
     mat = naive.body_bar_matrix(s.positions, c.i, c.j, r.multiplicity, seed=seed)
     rank, null = naive.numerical_rank_and_null(mat, 3 * s.n_particles)
@@ -64,9 +69,7 @@ def test_frictional_rank_and_rigid_motion_of_clusters(net):
 @settings(max_examples=15, deadline=None)
 @given(networks)
 def test_frictional_partition_matches_naive_game(net):
-    nx, seed, p = net
-    s = open_network(nx, 4, states_for(p, seed), seed)
-    r = rigid_clusters(s)
+    s, r, seed = frictional_case(net)
     c = s.contacts
     copies = [(int(a), int(b)) for a, b, m in zip(c.i, c.j, r.multiplicity) for _ in range(m)]
     independent, _ = naive.pebble_game_naive(s.n_particles, copies, 3, 3)
