@@ -76,6 +76,11 @@ def _blocks(rng, n, m):
     return i, j, radii, gaps, normals, in_contact, blocks
 
 
+def _contact_branch(i, j, radii, normals):
+    """Branch vectors ``(a_i + a_j) n`` of the pairs placed at contact distance."""
+    return normals * (radii[i] + radii[j])[:, None]
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_pair_blocks_and_assembly_match_dense(seed):
     rng = np.random.default_rng(seed)
@@ -102,7 +107,7 @@ def test_right_hand_sides_and_pair_forces(seed):
     rng = np.random.default_rng(seed)
     n, m = 10, 15
     i, j, radii, gaps, normals, in_contact, blocks = _blocks(rng, n, m)
-    branch = normals * (radii[i] + radii[j])[:, None]
+    branch = _contact_branch(i, j, radii, normals)
     q = rng.normal(size=3 * n)
     rate = rng.uniform(0.1, 2)
     out = np.empty(3 * n)
@@ -133,7 +138,7 @@ def test_stresslets_and_stress_parts(seed):
     rng = np.random.default_rng(seed)
     n, m = 9, 14
     i, j, radii, gaps, normals, in_contact, blocks = _blocks(rng, n, m)
-    branch = normals * (radii[i] + radii[j])[:, None]
+    branch = _contact_branch(i, j, radii, normals)
     force = rng.normal(size=(m, 2))
     s = np.empty((n, 2, 2))
     K.pair_stresslets(n, i, j, branch, force, s)
@@ -219,7 +224,7 @@ def test_update_stretch_and_pair_outputs(seed):
     n, m = 8, 12
     i, j, radii, gaps, normals, in_contact, blocks = _blocks(rng, n, m)
     in_contact = np.ones(m, bool)
-    branch = normals * (radii[i] + radii[j])[:, None]
+    branch = _contact_branch(i, j, radii, normals)
     q = rng.normal(size=3 * n)
     rate = 0.7
     dt = 1e-3
