@@ -108,7 +108,7 @@ class StressParts:
         return self["repulsive"]
 
 
-def stress_parts(snapshot) -> StressParts:
+def stress_parts(snapshot, source: str = "auto") -> StressParts:
     """Stress tensor ``sigma = (1/V) sum_c r_ij (x) F_ij`` of every force kind the snapshot carries.
 
     Parameters
@@ -124,6 +124,15 @@ def stress_parts(snapshot) -> StressParts:
         ``lubrication``, ``repulsive``, others kept under their own name;
         ``total`` used only when nothing else is given).  Stresslets must follow
         the same convention (tension positive).
+    source : {"auto", "pairs", "stresslets"}
+        ``"auto"`` as above; ``"pairs"`` pair forces only; ``"stresslets"``
+        the source's per-particle stresslets only.  The two splits can
+        differ while their totals agree: the pair split assigns each force to
+        the kind that exerts it, while LF-DEM (and
+        :mod:`contactnet.simulators.lfdem2d`) split the stress by what drives
+        the motion, so their ``"contact"`` stresslets include the lubrication
+        response to contact forces.  Use ``"stresslets"`` to reproduce the
+        engine's contact / hydrodynamic viscosities.
 
     Returns
     -------
@@ -155,10 +164,12 @@ def stress_parts(snapshot) -> StressParts:
     no (N_c, d) force array is allocated.
     """
     snapshot = check_snapshot(snapshot, "stress_parts")
+    if source not in ("auto", "pairs", "stresslets"):
+        raise ValidationError(f"'source' must be 'auto', 'pairs' or 'stresslets' (got {source!r})", name="source")
     d = snapshot.dim
     volume = snapshot.box.volume
     parts, sources = {}, {}
-    kinds = _pair_force_kinds(snapshot)
+    kinds = [] if source == "stresslets" else _pair_force_kinds(snapshot)
     if kinds:
         branch = snapshot.branch_vectors()
         for part, force in kinds:
@@ -169,9 +180,10 @@ def stress_parts(snapshot) -> StressParts:
                 _kernels.pair_moment(branch, np.ascontiguousarray(force), m)
             parts[part] = m
             sources[part] = "pairs"
-    for part, s in _stresslet_kinds(snapshot, set(parts)):
-        parts[part] = s.sum(axis=0)
-        sources[part] = "stresslets"
+    if source != "pairs":
+        for part, s in _stresslet_kinds(snapshot, set(parts)):
+            parts[part] = s.sum(axis=0)
+            sources[part] = "stresslets"
     if not parts:
         raise ValidationError("this snapshot carries no pair forces (contacts.normal_force, tangential_force, "
                               "lubrication_force, repulsive_force) and no per-particle stresslets; the stress "
