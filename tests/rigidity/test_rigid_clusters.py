@@ -124,15 +124,31 @@ def test_states_from_forces_with_mu():
     assert rigid_clusters(s, mu=0.5).state.tolist() == [2, 2, 1]
     assert rigid_clusters(s, mu=0.5).n_clusters == 0
     assert rigid_clusters(s, mu=1.0).n_clusters == 1
-    # mu overrides given states when forces are present
+    # mu = inf makes given sliding states non-sliding
     s2 = snap(TRI_POS, TRI, [1, 1, 1], normal_force=fn, tangential_force=ft)
     assert rigid_clusters(s2, mu=np.inf).n_clusters == 1
     assert rigid_clusters(s2).n_clusters == 0
 
 
+def test_given_states_are_kept_unless_reclassified():
+    # the source's states (e.g. LF-DEM's critical-load law) win over a Coulomb test on the forces
+    fn = np.array([1.0, 1.0, 1.0])
+    ft = np.array([[0.0, 0.1], [0.1, 0.0], [0.0, 0.6]])
+    s = snap(TRI_POS, TRI, [2, 2, 3], normal_force=fn, tangential_force=ft)
+    with pytest.warns(UserWarning, match="mu=1.0 ignored"):
+        r = rigid_clusters(s, mu=1.0)
+    assert r.state.tolist() == [2, 2, 3] and r.n_clusters == 0
+    assert rigid_clusters(s, mu=1.0, reclassify=True).state.tolist() == [2, 2, 2]
+    assert rigid_clusters(s, mu=0.5, reclassify=True).state.tolist() == [2, 2, 1]
+
+
 def test_mu_without_forces():
     with pytest.raises(ValidationError, match="no normal and tangential forces"):
-        rigid_clusters(snap(TRI_POS, TRI, [2, 2, 1]), mu=0.3)
+        rigid_clusters(snap(TRI_POS, TRI), mu=0.3)
+    with pytest.raises(ValidationError, match="no normal and tangential forces"):
+        rigid_clusters(snap(TRI_POS, TRI, [2, 2, 1]), mu=0.3, reclassify=True)
+    with pytest.warns(UserWarning):
+        assert rigid_clusters(snap(TRI_POS, TRI, [2, 2, 1]), mu=0.3).state.tolist() == [2, 2, 1]
     assert rigid_clusters(snap(TRI_POS, TRI, [2, 2, 1]), mu=np.inf).n_clusters == 1
 
 

@@ -105,33 +105,46 @@ class RigidityResult:
         return self.wraps.any(axis=0)
 
 
-def contact_states(snapshot: Snapshot, mu=None) -> np.ndarray:
+def contact_states(snapshot: Snapshot, mu=None, reclassify: bool = False) -> np.ndarray:
     """States of the snapshot's contacts as :func:`rigid_clusters` uses them.
 
-    Given states are used unless ``mu`` is given, in which case the forces
-    decide (:func:`contactnet.classify_contacts`).  Without states and forces
-    every pair is taken as a non-sliding contact (``mu -> inf``).
+    States the source gave are kept: they encode the source's own friction
+    law (LF-DEM's and the built-in engine's critical-load model, where the
+    Coulomb limit is ``mu (F_n - F_CL)`` and a contact below the critical
+    load is frictionless), which a plain Coulomb test on the forces would
+    get wrong.  ``mu`` classifies contacts that have forces but no states
+    (:func:`contactnet.classify_contacts`); ``mu = inf`` also turns every
+    given sliding contact into a non-sliding one (the ``mu -> inf`` limit of
+    SPEC.md section 2).  ``reclassify=True`` forces the Coulomb test with
+    ``mu`` on the forces even when states are given.  Without states, forces
+    or ``mu`` every pair is taken as a non-sliding contact.
 
     Raises
     ------
     ValidationError
-        ``mu`` given (finite) but the contacts carry no forces.
+        A finite ``mu`` that has nothing to classify: no states and no forces,
+        or ``reclassify`` without forces.
     """
+    import warnings
+
     contacts = snapshot.require_contacts()
     has_forces = contacts.normal_force is not None and contacts.tangential_force is not None
-    if mu is not None:
-        mu = check_scalar(mu, "mu", nonnegative=True, allow_inf=True)
-        if has_forces:
-            return classify_contacts(contacts, mu).state
-        if not np.isinf(mu):
-            raise ValidationError(f"mu={mu} was given but the contacts carry no normal and tangential forces to "
-                                  "classify; pass mu=None to use the contacts' states", name="mu")
-        if contacts.state is None:
-            return np.full(len(contacts), NON_SLIDING, np.int64)
-        return np.where(contacts.state == SLIDING, NON_SLIDING, contacts.state)
-    if contacts.state is not None:
+    has_states = contacts.state is not None
+    if mu is None:
+        return contacts.state if has_states else np.full(len(contacts), NON_SLIDING, np.int64)
+    mu = check_scalar(mu, "mu", nonnegative=True, allow_inf=True)
+    if has_forces and (reclassify or not has_states):
+        return classify_contacts(contacts, mu).state
+    if has_states and not reclassify:
+        if np.isinf(mu):
+            return np.where(contacts.state == SLIDING, NON_SLIDING, contacts.state)
+        warnings.warn(f"mu={mu} ignored: the contacts carry states from their source (pass reclassify=True to "
+                      "classify them again from the forces by the Coulomb test)", UserWarning, stacklevel=3)
         return contacts.state
-    return np.full(len(contacts), NON_SLIDING, np.int64)
+    if np.isinf(mu):
+        return np.full(len(contacts), NON_SLIDING, np.int64)
+    raise ValidationError(f"mu={mu} was given but the contacts carry no normal and tangential forces to "
+                          "classify; pass mu=None to use the contacts' states", name="mu")
 
 
 def contact_multiplicity(state: np.ndarray, model: str) -> np.ndarray:
@@ -152,7 +165,8 @@ def _check_model(model) -> str:
     return model
 
 
-def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> RigidityResult:
+def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional", *,
+                   reclassify: bool = False) -> RigidityResult:
     """Rigid clusters of a contact network by the pebble game (SPEC.md section 2).
 
     Parameters
@@ -161,14 +175,17 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
         2D snapshot with contacts.  States: 0 lubricated (never a bond),
         1 sliding, 2 non-sliding, 3 frictionless.
     mu : float, optional
-        Friction coefficient.  When given and the contacts carry
-        ``normal_force`` and ``tangential_force``, the states come from
+        Friction coefficient for contacts that carry ``normal_force`` and
+        ``tangential_force`` but no states: states then come from
         ``contactnet.classify_contacts(contacts, mu)`` (Coulomb criterion).
-        ``mu=inf`` without forces makes every sliding contact non-sliding
+        States the source gave are kept (they follow the source's friction
+        law, e.g. LF-DEM's critical load; a finite ``mu`` is then ignored with
+        a warning); ``mu=inf`` makes every sliding contact non-sliding
         (frictionless and lubricated ones keep their state).  When ``mu`` is
         None the contacts' own states are used; if they have none either,
         every pair is taken as a non-sliding contact, the ``mu -> inf`` limit
-        of seed 002 (forces are then not looked at).
+        of seed 002 (forces are then not looked at).  See
+        :func:`contact_states`.
     model : {"frictional", "central"}
         ``"frictional"``: disks as rigid bodies with 3 degrees of freedom, the
         (3, 3) body-bar game of Henkes et al.; a non-sliding contact is two
@@ -176,6 +193,9 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
         frictionless contact one edge, a lubricated pair none.
         ``"central"``: the (2, 3) bar-joint game of Jacobs & Thorpe on the
         contact graph, one bar per touching contact.
+    reclassify : bool
+        Classify by the Coulomb test with ``mu`` even when the contacts carry
+        states (to test how the clusters depend on mu).
 
     Returns
     -------
@@ -243,7 +263,7 @@ def rigid_clusters(snapshot: Snapshot, mu=None, model: str = "frictional") -> Ri
     contacts = snapshot.require_contacts()
     k, l = MODELS[model]
     n = snapshot.n_particles
-    state = np.ascontiguousarray(contact_states(snapshot, mu), np.int64)
+    state = np.ascontiguousarray(contact_states(snapshot, mu, reclassify), np.int64)
     mult = contact_multiplicity(state, model)
     game = pebble_game(n, contacts.i, contacts.j, mult, k=k, l=l)
 
