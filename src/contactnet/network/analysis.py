@@ -45,8 +45,11 @@ class FrictionalNetwork:
     z2_mean : float
         ``<Z^2> = sum_i Z_i^2 / N``.
     z_net : float
-        Mean Z over particles with Z >= 1 (seed 002's Z_net); NaN when no
-        particle has a frictional contact.
+        Mean Z over particles with Z >= 1, on this graph's edges; NaN when
+        no particle has a frictional contact.  It is seed 002's Z_net only
+        with ``include_sliding=True`` (seed 002 counts sliding and
+        non-sliding contacts, as :attr:`RigidityResult.z_net` does); the
+        default counts non-sliding contacts only.
     rattler_fraction : float
         Fraction of particles with no frictional contact (Z = 0), the ones
         ``z_net`` leaves out (so ``z_mean == (1 - rattler_fraction) * z_net``).
