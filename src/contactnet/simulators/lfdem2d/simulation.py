@@ -255,6 +255,10 @@ class Simulation:
                       "monolayer_depth": MONOLAYER_DEPTH},
             "box": [e.lx, e.ly], "phi": e.phi, "n_small": n_small, "n_large": n_large,
             "kn_engine": e.kn, "kt_engine": e.kt, "einstein_viscosity": e.einstein,
+            # time-series stress (sigma_0 units, 3D-equivalent per monolayer depth) =
+            # stress_to_sigma0 * contactnet.fabric.stress_tensor(frame) (per area, engine units),
+            # plus einstein_viscosity * rate on the xy components; shear_stress is the symmetric xy part
+            "stress_to_sigma0": e.stress_factor * e.area,
             "event_codes": {str(k): v for k, v in EVENT_CODES.items()},
         }
 
