@@ -39,7 +39,8 @@ Conventions and what was checked in LF-DEM's source
   on particle 0" (the pair's first label), the normal vector points from
   particle 1 to particle 2 (``nvec``, from label i to label j), the column
   "norm of the normal part of the contact force" is ``-n . F_on_i``
-  (positive when repulsive; it includes the dashpot and may be negative) and
+  (positive when repulsive; LF-DEM writes spring forces only, and some
+  versions write a norm, so it is never negative there) and
   the tangential part is ``F_on_i - (n . F_on_i) n``.  That is exactly
   contactnet's convention (force BY j ON i, ``f_n`` positive repulsive, normal
   force on i ``= -f_n n``), so the values are taken over unchanged.  The

@@ -88,7 +88,6 @@ def snapshot_from_step(engine: Engine, state: EngineState, data: StepData, speci
     f_h = np.empty((m, 2))
     f_c = np.empty((m, 2))
     f_r = np.empty((m, 2))
-    blocks = None
     # recompute the per-kind pair forces with the blocks of this step
     blocks = engine.last_blocks
     _kernels.pair_lubrication_forces(data.i, data.j, data.branch, blocks, q_h, 1.0, f_h)
