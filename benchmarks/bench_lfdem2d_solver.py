@@ -28,6 +28,26 @@ SuperLU when CG has not converged in ``--maxiter`` iterations.
 CPU time is ``time.process_time`` on one core (BLAS threads pinned to 1).
 Needs pyamg (``pip install pyamg``).
 
+Measured (2026-12-12, 2-core VM shared with other jobs, load ~5, one run
+per N; medians over the compared steps: 200 at N <= 2000, 50 above;
+pre-shear 600 steps, strain ~0.08-0.11; pyamg 5.4.1, scipy 1.17.1):
+
+| N | ms/step direct | ms/step AMG | CG its/rhs | max relres AMG | max dx |
+|---|---|---|---|---|---|
+| 1000 | 16.3 | 169.9 | 35 | 1.0e-11 | 1.1e-11 |
+| 2000 | 29.8 | 421.4 | 37 | 1.0e-11 | 4.5e-11 |
+| 5000 | 91.2 | 576.0 | 38 | 1.0e-11 | 1.3e-11 |
+| 10000 | 279.4 | 1178.6 | 37 | 1.0e-11 | 3.0e-11 |
+
+AMG + CG is accurate (no fallbacks) and its cost is ~linear in N, but it
+is 4-10x slower than SuperLU up to N = 10^4, so the engine keeps the direct
+solver.  The iteration count stays at ~35-40 per right-hand side whatever
+the variant (rigid-body near null space, energy-minimising or root-node
+prolongation, evolution strength, W-cycles, Ruge-Stuben): the stiff squeeze
+lubrication 1/(h + delta) constrains only normal relative motion, so the
+near null space holds the floppy modes of the near-contact network, which
+local aggregates do not represent.
+
 Usage: python benchmarks/bench_lfdem2d_solver.py [--quick] [--sizes 1000 2000 ...]
        [--pre STEPS] [--steps STEPS] [--rebuild K]
 """
