@@ -22,9 +22,9 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q tests
 
-# comparison codes (OVITO, freud) go into the benchmark environment only, best effort
+# comparison codes (OVITO, freud, pyamg) go into the benchmark environment only, best effort
 bench: $(STAMP)
-	-$(PY) -m pip install --quiet psutil freud-analysis ovito
+	-$(PY) -m pip install --quiet psutil freud-analysis ovito pyamg
 	$(PY) benchmarks/run_all.py $(ARGS)
 
 clean:

@@ -66,7 +66,7 @@ def test_analyze_matches_the_python_api(tmp_path):
     snaps = list(read_lammps(ATOMS, PAIRS, columns=parse_column_map(MAP), mu=1.0))[1:]
     with h5py.File(out, "r") as f:
         assert f["analysis/frame"][...].tolist() == [1, 2]
-        assert f["analysis/m_rig"][...].tolist() == [rigid_clusters(s, mu=1.0).m_rig for s in snaps]
+        assert f["analysis/m_rig"][...].tolist() == [rigid_clusters(s).m_rig for s in snaps]  # states from mu=1
         assert "z_mean" not in f["analysis"]
 
 
