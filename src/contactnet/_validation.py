@@ -19,6 +19,7 @@ __all__ = [
     "as_bool_array",
     "check_length",
     "check_scalar",
+    "as_edges",
 ]
 
 
@@ -183,3 +184,43 @@ def check_scalar(value, name: str, *, positive: bool = False, nonnegative: bool 
     if nonnegative and v < 0:
         raise ValidationError(f"'{name}' must be >= 0 (got {v})", name=name)
     return v
+
+
+def as_edges(n_nodes, i, j):
+    """Validate a graph's node count and edge list (no loops).
+
+    Parameters
+    ----------
+    n_nodes : int
+        Number of nodes, >= 0.
+    i, j : array_like of int, shape (E,)
+        Edge endpoints, ``0 <= i, j < n_nodes``, ``i != j``.
+
+    Returns
+    -------
+    n_nodes : int
+    i, j : numpy.ndarray of int64, shape (E,)
+
+    Raises
+    ------
+    ValidationError
+        A non-integer or negative count, indices out of range, mismatched
+        lengths, or an edge joining a node to itself (named by its index).
+    """
+    import operator
+
+    try:
+        n_nodes = operator.index(n_nodes)
+    except TypeError:
+        raise ValidationError(f"'n_nodes' must be an integer (got {n_nodes!r})", name="n_nodes") from None
+    if n_nodes < 0:
+        raise ValidationError(f"'n_nodes' must be >= 0 (got {n_nodes})", name="n_nodes")
+    i = as_index_array(i, "i", n_nodes)
+    j = as_index_array(j, "j", n_nodes)
+    check_length("j", j, len(i), "entry of 'i'")
+    loops = i == j
+    if loops.any():
+        e = int(np.argmax(loops))
+        raise ValidationError(f"edge {e} joins node {i[e]} to itself (i == j); loops are not allowed",
+                              name="i", index=e)
+    return n_nodes, i, j

@@ -8,7 +8,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .. import _kernels as _core_kernels
-from .._validation import as_index_array, check_length
+from .._validation import as_edges
 from ..errors import ValidationError, require
 from ..snapshot import NON_SLIDING, SLIDING, Snapshot
 from . import _kernels
@@ -132,17 +132,7 @@ def adjacency_from_pairs(n_nodes: int, i, j) -> FrictionalGraph:
     >>> Z.tolist(), A.indices.tolist()
     ([2, 2, 2, 0], [1, 2, 0, 2, 0, 1])
     """
-    n_nodes = int(n_nodes)
-    if n_nodes < 0:
-        raise ValidationError(f"'n_nodes' must be >= 0 (got {n_nodes})", name="n_nodes")
-    i = as_index_array(i, "i", n_nodes)
-    j = as_index_array(j, "j", n_nodes)
-    check_length("j", j, len(i), "entry of 'i'")
-    loops = i == j
-    if loops.any():
-        e = int(np.argmax(loops))
-        raise ValidationError(f"edge {e} joins node {i[e]} to itself; the graph must have no self-loops",
-                              name="i", index=e)
+    n_nodes, i, j = as_edges(n_nodes, i, j)
     indptr, indices = _csr_arrays(n_nodes, i, j)
     row = _kernels.rows_have_duplicates(indptr, indices)
     if row >= 0:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import as_index_array, check_length
+from .._validation import as_edges, as_index_array, check_length
 from ..errors import ValidationError
 from . import _kernels
 
@@ -193,20 +193,7 @@ def pebble_game(n_nodes, i, j, multiplicity=None, k=3, l=3) -> PebbleGameResult:
     (6, 0, 3, 1)
     """
     k, l = check_kl(k, l)
-    try:
-        n_nodes = operator.index(n_nodes)
-    except TypeError:
-        raise ValidationError(f"'n_nodes' must be an integer (got {n_nodes!r})", name="n_nodes") from None
-    if n_nodes < 0:
-        raise ValidationError(f"'n_nodes' must be >= 0 (got {n_nodes})", name="n_nodes")
-    i = as_index_array(i, "i", n_nodes)
-    j = as_index_array(j, "j", n_nodes)
-    check_length("j", j, len(i), "entry of 'i'")
-    loops = i == j
-    if loops.any():
-        e = int(np.argmax(loops))
-        raise ValidationError(f"edge {e} joins node {i[e]} to itself (i == j); loops are not supported",
-                              name="i", index=e)
+    n_nodes, i, j = as_edges(n_nodes, i, j)
     if multiplicity is None:
         mult = np.ones(len(i), np.int64)
     else:
