@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from contactnet import _kernels as _core_kernels
+from contactnet.box import Box
+from contactnet.contacts import _cell_grid
 from contactnet.errors import SimulationError
 
 __all__ = ["NeighbourSearch"]
@@ -57,10 +59,7 @@ class NeighbourSearch:
         ``sort``; otherwise in the deterministic cell-list order),
         ``branch = minimum image r_j - r_i`` under the current tilt."""
         cell = self.cell(tilt)
-        area = self.lx * self.ly
-        # distance between the faces crossed along x (spanned by (t, Ly)) and along y (spanned by (Lx, 0))
-        spacing = np.array([area / np.hypot(cell[0, 1], self.ly), self.ly])
-        n_cells = np.maximum(np.floor(spacing / self.cutoff), 1).astype(np.int64)
+        n_cells = _cell_grid(Box([self.lx, self.ly], tilt=cell[0, 1]), self.cutoff)
         frac = np.empty_like(positions)
         frac[:, 1] = positions[:, 1] / self.ly
         frac[:, 0] = (positions[:, 0] - cell[0, 1] * frac[:, 1]) / self.lx
