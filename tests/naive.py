@@ -717,6 +717,70 @@ def lees_edwards_wrap_naive(x, y, lx, ly, tilt):
 
 
 # ======================================================================
+# sparse Cholesky (contactnet/simulators/lfdem2d/cholesky/_kernels.py)
+# ======================================================================
+
+
+def block_matrix_dense(diag, off, i, j):
+    """Dense (3N, 3N) matrix of 3x3 blocks: ``diag[p]`` on the diagonal,
+    ``off[e]`` at block (i_e, j_e) and its transpose at (j_e, i_e)."""
+    n = len(diag)
+    a = np.zeros((3 * n, 3 * n))
+    for p in range(n):
+        a[3 * p:3 * p + 3, 3 * p:3 * p + 3] = diag[p]
+    for e in range(len(i)):
+        a[3 * i[e]:3 * i[e] + 3, 3 * j[e]:3 * j[e] + 3] += off[e]
+        a[3 * j[e]:3 * j[e] + 3, 3 * i[e]:3 * i[e] + 3] += np.asarray(off[e]).T
+    return a
+
+
+def symbolic_elimination(n, edges, perm):
+    """Row patterns of the Cholesky factor by eliminating the graph vertex by
+    vertex in the order ``perm`` (``perm[new] = old``): eliminating a vertex
+    joins all its later neighbours into a clique.  Returns a list of sets:
+    ``pattern[t]`` = new indices ``> t`` of the nonzero rows of column ``t``."""
+    new = {int(old): t for t, old in enumerate(perm)}
+    adj = [set() for _ in range(n)]
+    for a, b in edges:
+        u, v = new[int(a)], new[int(b)]
+        adj[u].add(v)
+        adj[v].add(u)
+    pattern = []
+    for t in range(n):
+        later = {u for u in adj[t] if u > t}
+        pattern.append(later)
+        for u in later:
+            adj[u] |= later - {u}
+    return pattern
+
+
+def elimination_parents(pattern):
+    """Elimination tree from the factor's row patterns: the parent of column
+    ``t`` is its first off-diagonal row (``-1`` when the column is empty)."""
+    return [min(rows) if rows else -1 for rows in pattern]
+
+
+def min_vertex_cover_size(left, right, edges):
+    """Size of the smallest vertex cover of a bipartite graph, by trying
+    every subset of the smaller side with the forced completion (the other
+    side's vertices that still have an uncovered edge); for small graphs."""
+    left, right = list(left), list(right)
+    small, large = (left, right) if len(left) <= len(right) else (right, left)
+    in_small = set(small)
+    best = len(small) + len(large)
+    for k in range(len(small) + 1):
+        for chosen in itertools.combinations(small, k):
+            chosen = set(chosen)
+            needed = set()
+            for a, b in edges:
+                s_end, l_end = (a, b) if a in in_small else (b, a)
+                if s_end not in chosen:
+                    needed.add(l_end)
+            best = min(best, k + len(needed))
+    return best
+
+
+# ======================================================================
 # io: LAMMPS text parsing (contactnet/io/_lammps_kernels.py)
 # ======================================================================
 

@@ -41,6 +41,27 @@ def pair_blocks(i, j, radii, gaps, normals, in_contact, delta, damping_per_stiff
 
 
 @njit
+def assemble_blocks(n, i, j, blocks, radii, diag, off):
+    """The resistance matrix as 3x3 blocks: ``diag`` (N, 3, 3) = Stokes drag
+    ``a, a, 4/3 a^3`` plus the diagonal blocks of every pair touching the
+    particle, ``off`` (M, 3, 3) = block ``A[i, j]`` of each pair."""
+    for p in range(n):
+        for k in range(3):
+            for l in range(3):
+                diag[p, k, l] = 0.0
+        a = radii[p]
+        diag[p, 0, 0] = a
+        diag[p, 1, 1] = a
+        diag[p, 2, 2] = (4.0 / 3.0) * a * a * a
+    for e in range(i.shape[0]):
+        for k in range(3):
+            for l in range(3):
+                diag[i[e], k, l] += blocks[e, k, l]
+                diag[j[e], k, l] += blocks[e, 3 + k, 3 + l]
+                off[e, k, l] = blocks[e, k, 3 + l]
+
+
+@njit
 def assemble_csr(n, i, j, blocks, radii):
     """Symmetric (3N x 3N) resistance matrix (Stokes + pair blocks) in CSR.
 

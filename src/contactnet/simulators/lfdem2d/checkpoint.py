@@ -24,7 +24,7 @@ def checkpoint_path(store_path) -> str:
 
 def write_checkpoint(path, state: EngineState, *, config: dict, rng_state: dict, n_frames: int,
                      table_rows: dict, schedule: dict, radii: np.ndarray, species: np.ndarray,
-                     lx: float, ly: float) -> None:
+                     lx: float, ly: float, solver_state: dict | None = None) -> None:
     """Write a checkpoint atomically.
 
     The arrays go to a temporary file in the same folder, which is fsynced
@@ -49,6 +49,10 @@ def write_checkpoint(path, state: EngineState, *, config: dict, rng_state: dict,
         Output bookkeeping (next frame / row indices, target strain, ...).
     radii, species : numpy.ndarray, shape (N,)
     lx, ly : float
+    solver_state : dict of str to numpy.ndarray, optional
+        The resistance solver's reusable analysis (its fill-reducing order
+        and supernode tree), so that the resumed run factorises exactly as
+        the uninterrupted one would.
     """
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
@@ -59,9 +63,10 @@ def write_checkpoint(path, state: EngineState, *, config: dict, rng_state: dict,
     fd, tmp = tempfile.mkstemp(prefix=".ckpt-", suffix=".npz", dir=folder)
     try:
         with os.fdopen(fd, "wb") as fh:
+            solver = {"solver_" + k: v for k, v in (solver_state or {}).items()}
             np.savez(fh, positions=state.positions, contact_keys=state.contact_keys,
                      contact_stretch=state.contact_stretch, radii=radii, species=species,
-                     meta=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8))
+                     meta=np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8), **solver)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -88,7 +93,8 @@ def read_checkpoint(path):
     meta : dict
         Everything else (config, rng state, store counts, schedule, box).
     arrays : dict
-        ``radii`` and ``species``.
+        ``radii``, ``species`` and ``solver`` (the solver state, a dict;
+        empty for checkpoints written without one).
 
     Raises
     ------
@@ -104,7 +110,8 @@ def read_checkpoint(path):
             state = EngineState(np.array(z["positions"]), float(meta["strain"]), float(meta["time"]),
                                 int(meta["step"]), np.array(z["contact_keys"]), np.array(z["contact_stretch"]),
                                 float(meta["jammed_time"]))
-            arrays = {"radii": np.array(z["radii"]), "species": np.array(z["species"])}
+            arrays = {"radii": np.array(z["radii"]), "species": np.array(z["species"]),
+                      "solver": {k[len("solver_"):]: np.array(z[k]) for k in z.files if k.startswith("solver_")}}
     except (OSError, ValueError, KeyError) as exc:
         raise FormatError(f"unreadable checkpoint ({exc})", path) from None
     if meta.get("version") != _VERSION:

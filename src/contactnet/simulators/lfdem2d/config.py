@@ -9,11 +9,12 @@ from typing import Any, Mapping
 
 from contactnet.errors import ConfigError
 
-__all__ = ["SimulationConfig", "REPULSIONS"]
+__all__ = ["SimulationConfig", "REPULSIONS", "SOLVERS"]
 
 #: Repulsion models: critical load (friction only above F_CL), electrostatic
 #: double layer ``F_0 D* exp(-h/lambda)``, or none (frictional from the start).
 REPULSIONS = ("critical_load", "electrostatic", "none")
+SOLVERS = ("cholesky", "superlu")
 
 
 def _number(name, value, *, positive=False, nonnegative=False, allow_inf=False, integer=False):
@@ -92,6 +93,12 @@ class SimulationConfig:
         spent at a negative or zero shear rate.  Default 50.
     max_steps : int, optional
         Hard limit on the number of steps of one :meth:`Simulation.run`.
+    solver : {"cholesky", "superlu"}
+        Linear solver of the force balance (:class:`.solver.ResistanceSolver`):
+        the supernodal Cholesky factorisation on a METIS order (default,
+        cost per step ~linear in N up to 10^4) or SciPy's SuperLU (the
+        reference; ~N^1.4).  Both solve to round-off; trajectories agree
+        until chaos amplifies the round-off.
 
     Raises
     ------
@@ -129,6 +136,7 @@ class SimulationConfig:
     aspect_ratio: float = 1.0
     jamming_time: float = 50.0
     max_steps: int | None = None
+    solver: str = "cholesky"
 
     def __post_init__(self):
         n = _number("n_particles", self.n_particles, positive=True, integer=True)
@@ -174,6 +182,8 @@ class SimulationConfig:
         if self.max_steps is not None:
             object.__setattr__(self, "max_steps",
                                int(_number("max_steps", self.max_steps, positive=True, integer=True)))
+        if self.solver not in SOLVERS:
+            raise ConfigError(f"'solver' must be one of {', '.join(SOLVERS)} (got {self.solver!r})")
         if self.repulsion == "none" and self.stress is not None:
             raise ConfigError("a stress-controlled run needs a force scale: use repulsion='critical_load' or "
                               "'electrostatic' (sigma_0 is defined from F_CL or F_0)")

@@ -99,7 +99,7 @@ class Engine:
         self.einstein = 1.0 + 2.5 * self.phi
         amax = float(self.radii.max())
         self.search = NeighbourSearch(self.lx, self.ly, self.radii, config.lubrication_cutoff * amax)
-        self.solver = ResistanceSolver(self.n)
+        self.solver = ResistanceSolver(self.n, method=config.solver)
         self.kn = config.normal_stiffness
         self.kt = config.tangential_stiffness
         self.critical_load = 1.0 if config.repulsion == "critical_load" else 0.0
@@ -167,7 +167,7 @@ class Engine:
         _kernels.pair_blocks(i, j, self.radii, gaps, normals, in_contact, cfg.delta, cfg.contact_relaxation,
                              self.kn, blocks)
         self.last_blocks = blocks
-        self.solver.factorize(i, j, blocks, self.radii)
+        self.solver.factorize(i, j, blocks, self.radii, state.positions)
         rhs = self._rhs
         _kernels.affine_rhs(n, i, j, b, blocks, rhs[:, 0])
         _kernels.pair_force_rhs(n, i, j, normals, self.radii, fn_spring, ft, rhs[:, 1])

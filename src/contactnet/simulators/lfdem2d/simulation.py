@@ -151,6 +151,7 @@ class Simulation:
                             float(np.sum(np.pi * arrays["radii"] ** 2) / (meta["lx"] * meta["ly"])), float("nan"))
         sim = cls(config, initial=init)
         sim.state = state
+        sim.engine.solver.set_state(arrays["solver"])
         sim.rng.bit_generator.state = meta["rng_state"]
         sim._next_frame = int(meta["schedule"]["next_frame"])
         sim._next_row = int(meta["schedule"]["next_row"])
@@ -269,7 +270,8 @@ class Simulation:
                          table_rows=self._rows,
                          schedule={"next_frame": self._next_frame, "next_row": self._next_row, "target": target,
                                    "was_jammed": self._was_jammed},
-                         radii=self.engine.radii, species=self.species, lx=self.engine.lx, ly=self.engine.ly)
+                         radii=self.engine.radii, species=self.species, lx=self.engine.lx, ly=self.engine.ly,
+                         solver_state=self.engine.solver.get_state())
 
     def _run(self, target, store_path, *, resuming, progress=None, quiet=False, checkpoint_seconds=600.0,
              step_callback=None) -> RunResult:

@@ -6,11 +6,13 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from contactnet.errors import SimulationError
+from contactnet.errors import SimulationError, ValidationError
 
 from . import _kernels
+from .cholesky import BlockCholesky
+from .config import SOLVERS
 
-__all__ = ["ResistanceSolver"]
+__all__ = ["ResistanceSolver", "SOLVERS"]
 
 
 class ResistanceSolver:
@@ -18,42 +20,98 @@ class ResistanceSolver:
     for several right-hand sides.
 
     The matrix is Stokes drag and rotational drag on the diagonal plus the
-    6x6 pair blocks; it is assembled directly in compressed form by a numba
-    kernel (sorted columns, so CSR of the symmetric matrix is also its CSC).
+    6x6 pair blocks (:func:`_kernels.pair_blocks`).
+
+    Parameters
+    ----------
+    n : int
+        Number of particles.
+    method : {"cholesky", "superlu"}
+        "cholesky" (default): :class:`~.cholesky.BlockCholesky`, a
+        supernodal multifrontal Cholesky factorisation on the METIS
+        nested-dissection order of the particle graph, the order and the
+        supernode tree kept between steps.  "superlu": SciPy's SuperLU with
+        the minimum-degree order of ``A^T + A`` and symmetric mode, built
+        from scratch every step (the reference used in the tests).
+    ordering : str
+        Passed to :class:`BlockCholesky`.
 
     Notes
     -----
-    Solver choice: SuperLU (``scipy.sparse.linalg.splu``) with the
-    minimum-degree ordering of ``A^T + A`` and ``SymmetricMode`` (diagonal
-    pivots, the matrix is SPD) keeps the fill of a 2D contact graph near
-    O(N log N).  Conjugate gradients are a poor match here: lubrication at
-    near contact makes the condition number ~ 1/delta times the squared
-    size of the clusters of near-touching particles, so CG (even with a
-    block-Jacobi preconditioner) needs hundreds of iterations in the dense
-    frictional regime, and even preconditioned with the exact factorisation
-    of an earlier step it needs 6-19 iterations (no faster than
-    refactorising, measured at N = 5000).  The direct factorisation costs
-    ~10-15 ms at N = 1000 and solves the 3 right-hand sides (affine, contact,
-    repulsive) for the price of one; its cost grows as ~N^1.4 (2D fill).
+    Why a direct solver: lubrication at near contact makes the condition
+    number ~ 1/delta times the squared size of the clusters of
+    near-touching particles; conjugate gradients, even preconditioned by
+    smoothed-aggregation AMG or by the exact factor of an earlier step,
+    need 6-40 iterations per right-hand side and lose to one factorisation
+    (benchmarks/README.md, solver comparison).  The Cholesky factorisation
+    is the method of LF-DEM itself (CHOLMOD); its cost per step at N =
+    10^4 is ~40 ms against ~210 ms for SuperLU.
     """
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, method: str = "cholesky", ordering: str = "auto"):
+        if method not in SOLVERS:
+            raise ValidationError(f"solver method must be one of {SOLVERS}; got {method!r}", name="method")
         self.n = int(n)
+        self.method = method
         self._lu = None
-        self.matrix = None
+        self._chol = BlockCholesky(self.n, ordering=ordering) if method == "cholesky" else None
+        self._args = None
+        self._matrix = None
+        self._diag = np.empty((self.n, 3, 3))
+        self._off = np.empty((0, 3, 3))
 
-    def factorize(self, i, j, blocks, radii):
-        """Assemble and factorise; keeps the matrix for residual checks."""
-        data, indices, indptr = _kernels.assemble_csr(self.n, i, j, blocks, radii)
-        size = 3 * self.n
-        a = sp.csc_matrix((data, indices, indptr), shape=(size, size))
-        self.matrix = a
-        try:
-            self._lu = spla.splu(a, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                                 options=dict(SymmetricMode=True))
-        except RuntimeError as exc:  # pragma: no cover - singular matrix cannot happen with Stokes drag
-            raise SimulationError(f"the resistance matrix could not be factorised: {exc}") from exc
+    @property
+    def cholesky(self) -> BlockCholesky | None:
+        """The :class:`BlockCholesky` in use (None for SuperLU)."""
+        return self._chol
+
+    @property
+    def matrix(self) -> sp.csc_matrix:
+        """The last factorised matrix in compressed form (built on request)."""
+        if self._matrix is None and self._args is not None:
+            data, indices, indptr = _kernels.assemble_csr(self.n, *self._args)
+            size = 3 * self.n
+            self._matrix = sp.csc_matrix((data, indices, indptr), shape=(size, size))
+        return self._matrix
+
+    def factorize(self, i, j, blocks, radii, positions=None):
+        """Assemble and factorise.
+
+        Parameters
+        ----------
+        i, j : numpy.ndarray of int64, shape (M,)
+            Pairs, each once.
+        blocks : numpy.ndarray, shape (M, 6, 6)
+            Pair resistance blocks (rows and columns: dofs of i then of j).
+        radii : numpy.ndarray, shape (N,)
+        positions : numpy.ndarray, shape (N, 2), optional
+            Used by the geometric ordering only.
+        """
+        self._args = (i, j, blocks, radii)
+        self._matrix = None
+        if self.method == "superlu":
+            try:
+                self._lu = spla.splu(self.matrix, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                     options=dict(SymmetricMode=True))
+            except RuntimeError as exc:  # pragma: no cover - singular matrix cannot happen with Stokes drag
+                raise SimulationError(f"the resistance matrix could not be factorised: {exc}") from exc
+            return
+        if self._off.shape[0] != len(i):
+            self._off = np.empty((len(i), 3, 3))
+        _kernels.assemble_blocks(self.n, i, j, blocks, radii, self._diag, self._off)
+        self._chol.factorize(self._diag, self._off, i, j, positions)
+
+    def get_state(self) -> dict:
+        """Reusable analysis to store in a checkpoint (see :meth:`BlockCholesky.get_state`)."""
+        return {} if self._chol is None else self._chol.get_state()
+
+    def set_state(self, state: dict) -> None:
+        """Restore :meth:`get_state` (ignored by SuperLU, which keeps nothing)."""
+        if self._chol is not None:
+            self._chol.set_state(state)
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """Solve ``A x = rhs`` for rhs of shape (3N,) or (3N, k)."""
-        return self._lu.solve(rhs)
+        if self.method == "superlu":
+            return self._lu.solve(rhs)
+        return self._chol.solve(rhs)

@@ -1,0 +1,265 @@
+"""Block sparse Cholesky factorisation of the engine's resistance matrix."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from contactnet._validation import as_float_array, as_index_array, check_length
+from contactnet.errors import SimulationError, ValidationError
+
+from . import _kernels, _lapack
+
+__all__ = ["BlockCholesky", "ORDERINGS"]
+
+ORDERINGS = ("auto", "metis", "geometric")
+
+_METIS_MIN = 64   # below this many particles the geometric dissection is as good and has no set-up cost
+
+
+def _metis_module():
+    try:
+        import pymetis
+    except ImportError:   # pragma: no cover - pymetis is a dependency; kept for exotic platforms
+        return None
+    return pymetis
+
+
+def metis_order(ptr: np.ndarray, nbr: np.ndarray) -> np.ndarray:
+    """METIS nested-dissection order ``perm[new] = old`` of a CSR graph."""
+    pymetis = _metis_module()
+    if pymetis is None:   # pragma: no cover
+        raise ImportError("pymetis")
+    adjacency = getattr(pymetis, "CSRAdjacency", None)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        if adjacency is not None:
+            perm, _ = pymetis.nested_dissection(adjacency(ptr, nbr))
+        else:   # pragma: no cover - pymetis < 2025
+            perm, _ = pymetis.nested_dissection(xadj=ptr, adjncy=nbr)
+    return np.ascontiguousarray(perm, dtype=np.int64)
+
+
+class BlockCholesky:
+    """``A = L L^T`` of a sparse symmetric positive-definite matrix made of
+    3x3 blocks on the vertices and edges of a particle graph.
+
+    Supernodal multifrontal factorisation (Duff & Reid 1983; Liu 1992,
+    SIAM Rev. 34, 82) of the fill-reducing nested-dissection order of the
+    particle graph: METIS (Karypis & Kumar 1998, through pymetis) or, as a
+    fallback, a geometric dissection with Koenig vertex separators.  The
+    dense frontal work (Cholesky, Schur updates) goes to LAPACK/BLAS.  For
+    the planar-like contact graphs of a 2D suspension the factor has
+    O(N log N) entries and costs O(N^1.5) flops in the worst case; in
+    practice (N <= 10^4) the work grows as ~N^1.2.
+
+    The fill-reducing order is kept between calls while the graph changes
+    (any order is exact for any graph; only the fill changes): it is
+    recomputed when the predicted flop count has grown by ``reorder_growth``
+    since the last ordering, or after ``reorder_interval`` calls.  The
+    supernode tree is kept too and rebuilt only when the new graph has an
+    edge the tree cannot hold (checked exactly at every call).
+
+    Parameters
+    ----------
+    n : int
+        Number of particles (the matrix is ``3n x 3n``).
+    ordering : {"auto", "metis", "geometric"}
+        "auto": METIS when pymetis imports and ``n >= 64``, else geometric.
+    reorder_growth : float
+        Re-order when the flop count exceeds this factor times the count
+        right after the last ordering.
+    reorder_interval : int
+        Re-order at least every this many factorisations.
+
+    Notes
+    -----
+    Dof layout: particle ``p`` owns rows ``3p, 3p+1, 3p+2``.  The matrix is
+    given as ``diag`` (n, 3, 3), the diagonal blocks, and ``off`` (m, 3, 3),
+    the blocks ``A[i_e, j_e]`` of the pairs ``e`` (each pair once, ``i !=
+    j``); ``A[j_e, i_e] = off[e]^T``.
+    """
+
+    def __init__(self, n: int, ordering: str = "auto", reorder_growth: float = 1.25,
+                 reorder_interval: int = 500, leaf_size: int = 8, max_extra: int = 2, max_size: int = 32):
+        if ordering not in ORDERINGS:
+            raise ValidationError(f"ordering must be one of {ORDERINGS}; got {ordering!r}", name="ordering")
+        self.n = int(n)
+        if ordering == "auto":
+            ordering = "metis" if (_metis_module() is not None and self.n >= _METIS_MIN) else "geometric"
+        if ordering == "metis" and _metis_module() is None:   # pragma: no cover
+            raise ValidationError("ordering 'metis' needs pymetis (pip install pymetis)", name="ordering")
+        self.ordering = ordering
+        self.reorder_growth = float(reorder_growth)
+        self.reorder_interval = int(reorder_interval)
+        self.leaf_size = int(leaf_size)
+        self.max_extra = int(max_extra)
+        self.max_size = int(max_size)
+        self.n_orderings = 0
+        self.n_trees = 0
+        self.n_retrees = 0
+        self.n_factorizations = 0
+        self.flops = 0.0
+        self._order = None
+        self._tree = None
+        self._since_order = 0
+        self._flops_at_order = 0.0
+        self._sym = None
+        self._panel = None
+        self._fns = _lapack.addresses()
+
+    # ------------------------------------------------------------------
+    def _new_order(self, ptr, nbr, coords):
+        if self.ordering == "metis":
+            self._order = metis_order(ptr, nbr)
+        else:
+            if coords is None:      # no geometry: reverse Cuthill-McKee (banded, valid for any graph)
+                from scipy.sparse import csr_matrix
+                from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+                graph = csr_matrix((np.ones(len(nbr)), nbr, ptr), shape=(self.n, self.n))
+                self._order = np.ascontiguousarray(reverse_cuthill_mckee(graph, symmetric_mode=True), np.int64)
+            else:
+                self._order = _kernels.nested_dissection(coords, ptr, nbr, self.leaf_size)[0]
+        self._since_order = 0
+        self.n_orderings += 1
+        self._tree = None
+
+    def _new_tree(self, ptr, nbr, i, j):
+        perm, parent = _kernels.elimination_tree(self._order, ptr, nbr)
+        ar = np.arange(self.n, dtype=np.int64)
+        counts = np.diff(_kernels.symbolic(perm, ar, ar + 1, parent, ptr, nbr, i, j)[4])
+        start, end, sn_parent = _kernels.supernodes(parent, counts, self.max_extra, self.max_size)
+        self._tree = (perm, start, end, sn_parent)
+        self.n_trees += 1
+
+    def _analyse(self, i, j, coords):
+        ptr, nbr = _kernels.adjacency(self.n, i, j)
+        if self._order is None or self._since_order >= self.reorder_interval:
+            self._new_order(ptr, nbr, coords)
+        if self._tree is None:
+            self._new_tree(ptr, nbr, i, j)
+        perm, start, end, parent = self._tree
+        sym = _kernels.symbolic(perm, start, end, parent, ptr, nbr, i, j)
+        if sym[0] >= 0:
+            # the graph gained an edge the tree cannot hold: new tree on the same order and
+            # supernodes if they still fit, else a new postordered tree and partition
+            ok, parent = _kernels.retree(perm, start, end, ptr, nbr)
+            if ok:
+                self._tree = (perm, start, end, parent)
+                self.n_retrees += 1
+            else:
+                self._new_tree(ptr, nbr, i, j)
+            perm, start, end, parent = self._tree
+            sym = _kernels.symbolic(perm, start, end, parent, ptr, nbr, i, j)
+            if sym[0] >= 0:   # pragma: no cover - a tree from the graph's own elimination tree always holds it
+                raise SimulationError("internal error: the elimination tree does not hold the particle graph")
+        flops = float(sym[9])
+        if self._since_order == 0:
+            self._flops_at_order = flops
+        elif flops > self.reorder_growth * self._flops_at_order:
+            self._new_order(ptr, nbr, coords)
+            return self._analyse(i, j, coords)
+        self._since_order += 1
+        self.flops = flops
+        self._sym = sym
+
+    # ------------------------------------------------------------------
+    def factorize(self, diag, off, i, j, coords=None) -> None:
+        """Factorise the matrix given by its blocks.
+
+        Parameters
+        ----------
+        diag : array_like, shape (n, 3, 3)
+            Diagonal blocks (symmetric).
+        off : array_like, shape (m, 3, 3)
+            Block ``A[i[e], j[e]]`` of each pair.
+        i, j : array_like of int, shape (m,)
+            Pairs, each once, ``i != j``.
+        coords : array_like, shape (n, 2), optional
+            Particle positions, used by the geometric ordering only
+            (without them it falls back to reverse Cuthill-McKee).
+
+        Raises
+        ------
+        SimulationError
+            The matrix is not positive definite (names the particles of the
+            failing pivot block).
+        """
+        n = self.n
+        diag = as_float_array(diag, "diag", shape=(n, 3, 3))
+        i = as_index_array(i, "i", n)
+        j = as_index_array(j, "j", n)
+        check_length("j", j, len(i), "pair")
+        off = as_float_array(off, "off", shape=(len(i), 3, 3))
+        if np.any(i == j):
+            raise ValidationError("pairs (i, j) must join two different particles", name="i")
+        if coords is not None:
+            coords = as_float_array(coords, "coords", shape=(n, None))
+        self._analyse(i, j, coords)
+        status, iperm, child_ptr, child, struct_ptr, struct, pair_ptr, pair, panel_ptr, _ = self._sym
+        perm, start, end, _parent = self._tree
+        if self._panel is None or self._panel.shape[0] < panel_ptr[-1]:
+            self._panel = np.empty(int(1.2 * panel_ptr[-1]) + 16)
+        bad = _kernels.factorize(diag, off, i, j, perm, iperm, start, end, child_ptr, child, struct_ptr, struct,
+                                 pair_ptr, pair, panel_ptr, self._panel, self._fns)
+        if bad >= 0:
+            who = np.sort(perm[start[bad]:end[bad]])
+            raise SimulationError(f"the resistance matrix is not positive definite (pivot block of particles "
+                                  f"{who[:8].tolist()}{' ...' if len(who) > 8 else ''})")
+        self.n_factorizations += 1
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """Solve ``A x = rhs`` for rhs of shape (3n,) or (3n, k); returns a new array."""
+        if self._sym is None:
+            raise SimulationError("solve() called before factorize()")
+        rhs = np.asarray(rhs, dtype=np.float64)
+        if rhs.shape[0] != 3 * self.n or rhs.ndim not in (1, 2):
+            raise ValidationError(f"array 'rhs' has shape {rhs.shape}; expected ({3 * self.n},) or "
+                                  f"({3 * self.n}, k)", name="rhs")
+        cols = rhs.reshape(self.n, 3, -1)
+        perm, start, end, _parent = self._tree
+        struct_ptr, struct, panel_ptr = self._sym[4], self._sym[5], self._sym[8]
+        x = np.ascontiguousarray(cols[perm]).reshape(3 * self.n, -1)      # new order, (3n, k)
+        _kernels.solve(x, start, end, struct_ptr, struct, panel_ptr, self._panel, self._fns)
+        out = np.empty_like(x)
+        out.reshape(self.n, 3, -1)[perm] = x.reshape(self.n, 3, -1)
+        return out.reshape(rhs.shape)
+
+    def get_state(self) -> dict:
+        """The reusable analysis (fill-reducing order, supernode tree and the
+        re-ordering counters) as a dict of arrays, for checkpoints: a
+        factorisation after :meth:`set_state` is bit-for-bit the one the
+        original object would have computed."""
+        if self._order is None:
+            return {}
+        out = {"order": self._order, "counters": np.array([self._since_order, self.n_orderings, self.n_trees]),
+               "flops_at_order": np.array([self._flops_at_order])}
+        if self._tree is not None:
+            for name, arr in zip(("perm", "start", "end", "parent"), self._tree):
+                out["tree_" + name] = arr
+        return out
+
+    def set_state(self, state: dict) -> None:
+        """Restore what :meth:`get_state` returned (an empty dict resets)."""
+        if not state:
+            self._order = None
+            self._tree = None
+            return
+        order = np.ascontiguousarray(state["order"], dtype=np.int64)
+        if order.shape != (self.n,) or not np.array_equal(np.sort(order), np.arange(self.n)):
+            raise ValidationError(f"saved solver order is not a permutation of {self.n} particles", name="order")
+        self._order = order
+        self._since_order, self.n_orderings, self.n_trees = (int(v) for v in state["counters"])
+        self._flops_at_order = float(state["flops_at_order"][0])
+        if "tree_perm" in state:
+            self._tree = tuple(np.ascontiguousarray(state["tree_" + k], dtype=np.int64)
+                               for k in ("perm", "start", "end", "parent"))
+        else:
+            self._tree = None
+
+    @property
+    def factor_size(self) -> int:
+        """Number of stored factor entries (dense supernode panels)."""
+        return 0 if self._sym is None else int(self._sym[8][-1])
