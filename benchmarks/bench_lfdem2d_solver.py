@@ -1,20 +1,21 @@
-"""Direct (SuperLU) versus AMG-preconditioned CG for the 2D LF-DEM resistance solve.
+"""Cholesky (the default) vs SuperLU vs AMG-preconditioned CG for the 2D LF-DEM resistance solve.
 
 The issue-5 benchmark case (benchmarks/bench_lfdem2d.py: phi = 0.76,
 bidisperse 1:1.4, critical load, mu = 1, rate = 1, kn = 20000, delta = 1e-3).
-For each N the random initial state is pre-sheared by ``--pre`` steps with
-the engine's own solver (``ResistanceSolver``: SuperLU, MMD on A^T + A,
-symmetric mode), so that the frictional contact network has formed.  From
-that state, the same ``--steps`` steps are then run twice, once with each
-solver, and the script records
+For each N the random initial state is pre-sheared by ``--pre`` steps
+with SuperLU (MMD on A^T + A, symmetric mode), so that the frictional
+contact network has formed.  From that state, the same ``--steps`` steps
+are then run once with each solver (the engine's supernodal Cholesky on a
+METIS order, SuperLU, and AMG-CG when pyamg is installed), and the script
+records
 
 * CPU ms per full engine step and ms spent in the solver (assembly +
   factorisation or AMG set-up + the three right-hand sides), medians over
   the steps;
 * the largest relative residual ``||A x - b||_2 / ||b||_2`` over all steps
-  and right-hand sides, for both solvers;
-* the largest particle-position difference between the two trajectories
-  after the last step (minimum image, units of the small radius);
+  and right-hand sides, for each solver;
+* the largest particle-position difference between each trajectory and
+  SuperLU's after the last step (minimum image, units of the small radius);
 * the mean CG iteration count per non-zero right-hand side.
 
 The AMG solver (pyamg smoothed aggregation on the 3x3-block matrix, near
@@ -26,30 +27,16 @@ as preconditioner of CG on the current matrix in between) falls back to
 SuperLU when CG has not converged in ``--maxiter`` iterations.
 
 CPU time is ``time.process_time`` on one core (BLAS threads pinned to 1).
-Needs pyamg (``pip install pyamg``).
+AMG needs pyamg (``pip install pyamg``); without it (or with
+``--no-amg``) only the direct solvers are compared.
 
-Measured (2026-12-12, 2-core VM shared with other jobs, load ~5, one run
-per N; medians over the compared steps: 200 at N <= 2000, 50 above;
-pre-shear 600 steps, strain ~0.08-0.11; pyamg 5.4.1, scipy 1.17.1):
-
-| N | ms/step direct | ms/step AMG | CG its/rhs | max relres AMG | max dx |
-|---|---|---|---|---|---|
-| 1000 | 16.3 | 169.9 | 35 | 1.0e-11 | 1.1e-11 |
-| 2000 | 29.8 | 421.4 | 37 | 1.0e-11 | 4.5e-11 |
-| 5000 | 91.2 | 576.0 | 38 | 1.0e-11 | 1.3e-11 |
-| 10000 | 279.4 | 1178.6 | 37 | 1.0e-11 | 3.0e-11 |
-
-AMG + CG is accurate (no fallbacks) and its cost is ~linear in N, but it
-is 4-10x slower than SuperLU up to N = 10^4, so the engine keeps the direct
-solver.  The iteration count stays at ~35-40 per right-hand side whatever
-the variant (rigid-body near null space, energy-minimising or root-node
-prolongation, evolution strength, W-cycles, Ruge-Stuben): the stiff squeeze
-lubrication 1/(h + delta) constrains only normal relative motion, so the
-near null space holds the floppy modes of the near-contact network, which
-local aggregates do not represent.
+Measured figures and their discussion: benchmarks/README.md, section
+"Solver comparison" (Cholesky 2.5-5x faster than SuperLU at equal accuracy;
+AMG-CG linear in N but 20-30x slower up to N = 10^4, ~35-40 CG iterations
+per right-hand side).
 
 Usage: python benchmarks/bench_lfdem2d_solver.py [--quick] [--sizes 1000 2000 ...]
-       [--pre STEPS] [--steps STEPS] [--rebuild K]
+       [--pre STEPS] [--steps STEPS] [--rebuild K] [--no-amg]
 """
 
 from __future__ import annotations
@@ -75,12 +62,13 @@ class _Stop(Exception):
 
 
 class TimedDirect:
-    """The engine's ResistanceSolver, with its time and residuals recorded."""
+    """The engine's ResistanceSolver (``method``: "cholesky" or "superlu"),
+    with its time and residuals recorded."""
 
-    def __init__(self, n):
+    def __init__(self, n, method="cholesky"):
         from contactnet.simulators.lfdem2d.solver import ResistanceSolver
 
-        self._inner = ResistanceSolver(n)
+        self._inner = ResistanceSolver(n, method=method)
         self.seconds = []
         self.residuals = []
         self.iterations = []
@@ -89,9 +77,9 @@ class TimedDirect:
     def matrix(self):
         return self._inner.matrix
 
-    def factorize(self, i, j, blocks, radii):
+    def factorize(self, i, j, blocks, radii, positions=None):
         t0 = time.process_time()
-        self._inner.factorize(i, j, blocks, radii)
+        self._inner.factorize(i, j, blocks, radii, positions)
         self._t = time.process_time() - t0
 
     def solve(self, rhs):
@@ -127,7 +115,7 @@ class AMGSolver:
             near_null[c::3, c] = 1.0
         self._near_null = near_null
 
-    def factorize(self, i, j, blocks, radii):
+    def factorize(self, i, j, blocks, radii, positions=None):
         from contactnet.simulators.lfdem2d import _kernels
 
         t0 = time.process_time()
@@ -173,7 +161,7 @@ class AMGSolver:
             from contactnet.simulators.lfdem2d.solver import ResistanceSolver
 
             self.fallbacks += 1
-            direct = ResistanceSolver(self.n)
+            direct = ResistanceSolver(self.n, method="superlu")
             direct.factorize(*self._args)
             out = direct.solve(cols)
         self._prev = out.copy()
@@ -204,10 +192,10 @@ def _run(engine, state, solver, steps):
     return st, per_step
 
 
-def compare(n, pre, steps, rebuild, maxiter, rtol):
+def compare(n, pre, steps, rebuild, maxiter, rtol, amg=True):
     from contactnet.simulators.lfdem2d import Simulation
 
-    sim = Simulation(_config(n, 0))
+    sim = Simulation(_config(n, 0, solver="superlu"))
     count = [0]
 
     def cb(_st, _d):
@@ -221,18 +209,26 @@ def compare(n, pre, steps, rebuild, maxiter, rtol):
         pass
     engine = sim.engine
     state0 = sim.state.copy()
-    direct = TimedDirect(n)
-    amg = AMGSolver(n, rtol=rtol, maxiter=maxiter, rebuild=rebuild)
-    st_d, t_d = _run(engine, state0, direct, steps)
-    st_a, t_a = _run(engine, state0, amg, steps)
-    d = st_a.positions - st_d.positions
-    d[:, 0] -= engine.lx * np.round(d[:, 0] / engine.lx)
-    d[:, 1] -= engine.ly * np.round(d[:, 1] / engine.ly)
-    return dict(n=n, strain0=state0.strain, direct_step=np.median(t_d), amg_step=np.median(t_a),
-                direct_solver=np.median(direct.seconds), amg_solver=np.median(amg.seconds),
-                direct_res=max(direct.residuals), amg_res=max(amg.residuals),
-                its=float(np.mean(amg.iterations)), fallbacks=amg.fallbacks,
-                dpos=float(np.abs(d).max()))
+    solvers = {"superlu": TimedDirect(n, "superlu"), "cholesky": TimedDirect(n, "cholesky")}
+    if amg:
+        solvers["amg"] = AMGSolver(n, rtol=rtol, maxiter=maxiter, rebuild=rebuild)
+    out = dict(n=n, strain0=state0.strain)
+    finals = {}
+    for name, solver in solvers.items():
+        st, t = _run(engine, state0, solver, steps)
+        finals[name] = st
+        out[name + "_step"] = np.median(t)
+        out[name + "_solver"] = np.median(solver.seconds)
+        out[name + "_res"] = max(solver.residuals)
+    for name in solvers:
+        d = finals[name].positions - finals["superlu"].positions
+        d[:, 0] -= engine.lx * np.round(d[:, 0] / engine.lx)
+        d[:, 1] -= engine.ly * np.round(d[:, 1] / engine.ly)
+        out[name + "_dpos"] = float(np.abs(d).max())
+    if amg:
+        out["its"] = float(np.mean(solvers["amg"].iterations))
+        out["fallbacks"] = solvers["amg"].fallbacks
+    return out
 
 
 def main(argv=None):
@@ -244,21 +240,30 @@ def main(argv=None):
     ap.add_argument("--rebuild", type=int, default=1, help="rebuild the AMG hierarchy every K steps")
     ap.add_argument("--maxiter", type=int, default=300)
     ap.add_argument("--rtol", type=float, default=1e-11)
+    ap.add_argument("--no-amg", action="store_true", help="skip the (slow) AMG solver")
     args = ap.parse_args(argv)
     sizes = args.sizes or ((500, 1000) if args.quick else (1000, 2000, 5000, 10000))
     pre = args.pre if args.pre is not None else (100 if args.quick else 600)
     steps = args.steps if args.steps is not None else (20 if args.quick else 200)
-    compare(64, 2, 2, 1, args.maxiter, args.rtol)  # JIT warm-up
-    print(f"# lfdem2d resistance solve: SuperLU vs SA-AMG + CG (rtol {args.rtol:g}, rebuild every "
-          f"{args.rebuild}, warm start); pre-shear {pre} steps, {steps} steps compared; one core")
-    print("| N | strain0 | ms/step direct | ms/step AMG | solver ms direct | solver ms AMG | CG its/rhs "
-          "| fallbacks | max relres direct | max relres AMG | max |dx| after steps |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    try:
+        import pyamg  # noqa: F401
+        amg = not args.no_amg
+    except ImportError:
+        amg = False
+    compare(64, 2, 2, 1, args.maxiter, args.rtol, amg)  # JIT warm-up
+    print(f"# lfdem2d resistance solve: Cholesky (default) vs SuperLU vs SA-AMG + CG (rtol {args.rtol:g}, "
+          f"rebuild every {args.rebuild}, warm start); pre-shear {pre} steps, {steps} steps compared; one core")
+    names = ["cholesky", "superlu"] + (["amg"] if amg else [])
+    print("| N | strain0 | " + " | ".join(f"ms/step {x}" for x in names) + " | "
+          + " | ".join(f"solver ms {x}" for x in names) + " | CG its/rhs | max relres | max |dx| vs SuperLU |")
+    print("|" + "---|" * (2 + 2 * len(names) + 3))
     for n in sizes:
-        r = compare(n, pre, steps, args.rebuild, args.maxiter, args.rtol)
-        print(f"| {n} | {r['strain0']:.3f} | {1e3 * r['direct_step']:.1f} | {1e3 * r['amg_step']:.1f} | "
-              f"{1e3 * r['direct_solver']:.1f} | {1e3 * r['amg_solver']:.1f} | {r['its']:.0f} | {r['fallbacks']} | "
-              f"{r['direct_res']:.1e} | {r['amg_res']:.1e} | {r['dpos']:.1e} |", flush=True)
+        r = compare(n, pre, steps, args.rebuild, args.maxiter, args.rtol, amg)
+        cells = [f"{1e3 * r[x + '_step']:.1f}" for x in names] + [f"{1e3 * r[x + '_solver']:.1f}" for x in names]
+        res = " / ".join(f"{r[x + '_res']:.0e}" for x in names)
+        dx = " / ".join(f"{r[x + '_dpos']:.0e}" for x in names if x != "superlu")
+        its = f"{r['its']:.0f}" if amg else "-"
+        print(f"| {n} | {r['strain0']:.3f} | " + " | ".join(cells) + f" | {its} | {res} | {dx} |", flush=True)
     return 0
 
 

@@ -386,3 +386,25 @@ def test_engine_steps_with_cholesky_and_superlu_agree():
     assert data_a.residual < 1e-10 and data_b.residual < 1e-10
     np.testing.assert_allclose(data_a.q, data_b.q, rtol=0, atol=1e-9 * np.abs(data_b.q).max())
     assert a.engine.solver.cholesky.n_factorizations > 0 and b.engine.solver.cholesky is None
+
+
+def test_config_names_the_solver_and_checkpoints_reject_a_broken_solver_state(tmp_path):
+    from contactnet.errors import ConfigError, FormatError
+    from contactnet.simulators.lfdem2d import Simulation, SimulationConfig, checkpoint_path
+
+    with pytest.raises(ConfigError, match="'solver' must be one of cholesky, superlu"):
+        SimulationConfig(50, 0.7, rate=1.0, solver="umfpack")
+    cfg = SimulationConfig(64, 0.7, rate=1.0, output_interval=0.01, checkpoint_interval=0.01)
+    assert SimulationConfig.from_dict(cfg.to_dict()).solver == "cholesky"
+    path = tmp_path / "run.h5"
+    Simulation(cfg).run(0.01, store=str(path), quiet=True)
+    ckpt = checkpoint_path(str(path))
+    with np.load(ckpt) as z:
+        arrays = {k: z[k] for k in z.files}
+    assert "solver_order" in arrays and "solver_tree_perm" in arrays
+    arrays["solver_order"] = arrays["solver_order"][:-1]
+    with open(ckpt, "wb") as fh:
+        np.savez(fh, **arrays)
+    with pytest.raises(FormatError, match="solver state") as info:
+        Simulation.resume(str(path), quiet=True)
+    assert "checkpoint" in str(info.value)

@@ -31,7 +31,12 @@ Units: ``a_s = 1``, force ``F* = 1`` (``F_CL`` or ``F_0``), Stokes drag
   only while ``F_n > F_CL``, else state 3) or ``mu F_n``.
 * Force balance: ``(R_Stokes + R_lub) q = rate r_aff + F_C + F_R`` for the
   non-affine velocities, one sparse factorisation and three right-hand
-  sides per step (shear-driven, contact-driven, repulsion-driven); stress
+  sides per step (shear-driven, contact-driven, repulsion-driven).  The
+  factorisation is a supernodal multifrontal Cholesky on a METIS
+  nested-dissection order (:mod:`.cholesky`; LF-DEM uses CHOLMOD), the
+  order and supernode tree reused from step to step, so the cost per step
+  stays close to linear in N up to ~10^4 (SciPy's SuperLU remains
+  available, ``SimulationConfig(solver="superlu")``); stress
   control picks ``rate = (sigma - sigma_C - sigma_R) / (1 + 2.5 phi +
   eta_H)`` (seed 002 eq 10), exactly, every step; a negative rate is shear
   jamming (event, never an error).

@@ -10,7 +10,7 @@ from typing import Callable
 
 import numpy as np
 
-from contactnet.errors import ConfigError, FormatError
+from contactnet.errors import ConfigError, FormatError, ValidationError
 
 from .checkpoint import checkpoint_path, read_checkpoint, write_checkpoint
 from .config import SimulationConfig
@@ -151,7 +151,10 @@ class Simulation:
                             float(np.sum(np.pi * arrays["radii"] ** 2) / (meta["lx"] * meta["ly"])), float("nan"))
         sim = cls(config, initial=init)
         sim.state = state
-        sim.engine.solver.set_state(arrays["solver"])
+        try:
+            sim.engine.solver.set_state(arrays["solver"])
+        except (ValidationError, KeyError, ValueError) as exc:
+            raise FormatError(f"the checkpoint's solver state is unusable ({exc})", path) from None
         sim.rng.bit_generator.state = meta["rng_state"]
         sim._next_frame = int(meta["schedule"]["next_frame"])
         sim._next_row = int(meta["schedule"]["next_row"])

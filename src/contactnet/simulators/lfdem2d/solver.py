@@ -43,9 +43,10 @@ class ResistanceSolver:
     near-touching particles; conjugate gradients, even preconditioned by
     smoothed-aggregation AMG or by the exact factor of an earlier step,
     need 6-40 iterations per right-hand side and lose to one factorisation
-    (benchmarks/README.md, solver comparison).  The Cholesky factorisation
-    is the method of LF-DEM itself (CHOLMOD); its cost per step at N =
-    10^4 is ~40 ms against ~210 ms for SuperLU.
+    (benchmarks/README.md, solver comparison).  A Cholesky factorisation
+    is the method of LF-DEM itself (CHOLMOD); at N = 10^4 the factorisation
+    and the three solves take ~40 ms against ~240 ms for SuperLU, and the
+    engine's cost per step grows as ~N^1.1 up to N = 2x10^4.
     """
 
     def __init__(self, n: int, method: str = "cholesky", ordering: str = "auto"):

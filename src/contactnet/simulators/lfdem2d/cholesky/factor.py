@@ -50,9 +50,11 @@ class BlockCholesky:
     particle graph: METIS (Karypis & Kumar 1998, through pymetis) or, as a
     fallback, a geometric dissection with Koenig vertex separators.  The
     dense frontal work (Cholesky, Schur updates) goes to LAPACK/BLAS.  For
-    the planar-like contact graphs of a 2D suspension the factor has
-    O(N log N) entries and costs O(N^1.5) flops in the worst case; in
-    practice (N <= 10^4) the work grows as ~N^1.2.
+    the planar-like near-contact graphs of a 2D suspension the factor has
+    O(N log N) entries and costs O(N^1.5) flops (nested dissection of a
+    2D mesh; George 1973): measured ~N^1.45 between N = 10^3 and 10^4 on the
+    engine's matrices, the time ~N^1.2 because the BLAS runs faster on the
+    larger fronts (benchmarks/README.md).
 
     The fill-reducing order is kept between calls while the graph changes
     (any order is exact for any graph; only the fill changes): it is
@@ -72,6 +74,18 @@ class BlockCholesky:
         right after the last ordering.
     reorder_interval : int
         Re-order at least every this many factorisations.
+    leaf_size : int
+        Largest part the geometric dissection leaves undivided.
+    max_extra, max_size : int
+        Relaxed supernode amalgamation: a column joins its parent's
+        supernode when that adds at most ``max_extra`` zero rows and the
+        supernode has fewer than ``max_size`` particles (exactly nested
+        columns always join).
+
+    Raises
+    ------
+    ValidationError
+        Unknown ``ordering``.
 
     Notes
     -----
