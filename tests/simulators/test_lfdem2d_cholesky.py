@@ -182,8 +182,8 @@ def test_supernode_structures_are_the_unions_of_their_column_patterns(n, seed, e
 
 
 def test_symbolic_reports_a_tree_that_cannot_hold_the_graph():
-    # path 0-1-2 ordered naturally: chain tree; adding edge (0, 2) keeps it valid,
-    # but a tree where 0 and 1 are separate roots cannot hold the edge (0, 1)
+    # one edge (0, 1) on three particles in natural order: the chain 0 -> 1 holds it, a tree
+    # where 0 and 1 are separate roots cannot; nor can a tree whose parent comes first
     i = np.array([0], np.int64)
     j = np.array([1], np.int64)
     ptr, nbr = K.adjacency(3, i, j)
@@ -193,6 +193,8 @@ def test_symbolic_reports_a_tree_that_cannot_hold_the_graph():
     status = K.symbolic(perm, start, end, np.array([-1, -1, -1], np.int64), ptr, nbr, i, j)[0]
     assert status == 0
     assert K.symbolic(perm, start, end, np.array([1, -1, -1], np.int64), ptr, nbr, i, j)[0] == -1
+    assert K.symbolic(perm, start, end, np.array([1, 0, -1], np.int64), ptr, nbr, i, j)[0] == 1
+    assert K.symbolic(perm, start, end, np.array([7, -1, -1], np.int64), ptr, nbr, i, j)[0] == 0
 
 
 @settings(max_examples=30, deadline=None)
@@ -286,23 +288,75 @@ def test_order_and_tree_reuse_stay_exact_as_the_graph_changes():
 def test_state_roundtrip_gives_bit_identical_factorisations():
     n = 300
     coords, i, j = _graph(n, 8)
-    first = BlockCholesky(n)
+    first = BlockCholesky(n, reorder_growth=np.inf)
     diag, off = _spd_blocks(n, i, j, 1)
     first.factorize(diag, off, i, j)
-    second = BlockCholesky(n)
+    second = BlockCholesky(n, reorder_growth=np.inf)
     second.set_state(first.get_state())
-    i2 = np.concatenate([i, [0, 1]])
-    j2 = np.concatenate([j, [n - 1, n - 2]])
+    with pytest.raises(SimulationError, match="successful factorize"):
+        second.solve(np.zeros(3 * n))
+    # a changed graph: the kept order (not a fresh one) and a rebuilt tree
+    keep = np.arange(len(i)) % 5 != 0
+    i2 = np.concatenate([i[keep], [0, 1]])
+    j2 = np.concatenate([j[keep], [n - 1, n - 2]])
     diag, off = _spd_blocks(n, i2, j2, 2)
     b = np.random.default_rng(0).normal(size=(3 * n, 3))
     first.factorize(diag, off, i2, j2)
     second.factorize(diag, off, i2, j2)
+    assert first.n_orderings == second.n_orderings == 1
     assert np.array_equal(first.solve(b), second.solve(b))
-    fresh = BlockCholesky(n)
-    fresh.set_state({})
+    fresh = BlockCholesky(n, reorder_growth=np.inf)
     fresh.factorize(diag, off, i2, j2)
-    with pytest.raises(ValidationError, match="permutation"):
-        BlockCholesky(n).set_state({**first.get_state(), "order": np.zeros(n, np.int64)})
+    assert not np.array_equal(fresh._order, first._order)      # the state is what made them equal
+    reset = BlockCholesky(n)
+    reset.set_state({})
+    reset.factorize(diag, off, i2, j2)
+    assert np.abs(naive.block_matrix_dense(diag, off, i2, j2) @ reset.solve(b) - b).max() < 1e-10 * np.abs(b).max()
+
+
+@pytest.mark.parametrize("damage", ["order_short", "tree_perm_short", "tree_perm_repeat", "end_too_big",
+                                    "start_shifted", "parent_backwards", "parent_out_of_range", "no_counters"])
+def test_set_state_rejects_inconsistent_arrays(damage):
+    n = 120
+    coords, i, j = _graph(n, 9)
+    diag, off = _spd_blocks(n, i, j, 9)
+    state = {k: v.copy() for k, v in _factorized(n, i, j, diag, off).get_state().items()}
+    ns = len(state["tree_start"])
+    assert ns > 2
+    if damage == "order_short":
+        state["order"] = state["order"][:-1]
+    elif damage == "tree_perm_short":
+        state["tree_perm"] = state["tree_perm"][:-1]
+    elif damage == "tree_perm_repeat":
+        state["tree_perm"][0] = state["tree_perm"][1]
+    elif damage == "end_too_big":
+        state["tree_end"][-1] = n + 5
+    elif damage == "start_shifted":
+        state["tree_start"][1] += 1
+    elif damage == "parent_backwards":
+        state["tree_parent"][ns - 1] = 0
+    elif damage == "parent_out_of_range":
+        state["tree_parent"][0] = ns + 3
+    else:
+        del state["counters"]
+    with pytest.raises(ValidationError, match="saved solver"):
+        BlockCholesky(n).set_state(state)
+
+
+def test_a_failed_factorisation_leaves_nothing_to_solve_with():
+    n = 80
+    coords, i, j = _graph(n, 12)
+    diag, off = _spd_blocks(n, i, j, 12)
+    chol = _factorized(n, i, j, diag, off)
+    bad = 4.0 * diag
+    bad[7] = -np.eye(3)
+    with pytest.raises(SimulationError, match="not positive definite"):
+        chol.factorize(bad, 4.0 * off, i, j)
+    with pytest.raises(SimulationError, match="successful factorize"):
+        chol.solve(np.ones(3 * n))
+    chol.factorize(diag, off, i, j)                     # and it recovers
+    b = np.ones(3 * n)
+    assert np.abs(naive.block_matrix_dense(diag, off, i, j) @ chol.solve(b) - b).max() < 1e-10
 
 
 def test_not_positive_definite_names_the_particles():
@@ -325,19 +379,34 @@ def test_bad_input_is_named():
         chol.factorize(diag, off[:-1], i, j)
     with pytest.raises(ValidationError, match="'i'"):
         chol.factorize(diag, off, i + n, j)
-    with pytest.raises(ValidationError, match="two different particles"):
-        chol.factorize(diag, off, i, i)
+    with pytest.raises(ValidationError, match=r"two different particles; pair 0 is \(0, 0\)"):
+        chol.factorize(diag, off, np.zeros_like(i), np.zeros_like(j))
     bad = diag.copy()
     bad[3, 1, 1] = np.nan
     with pytest.raises(ValidationError, match="non-finite"):
         chol.factorize(bad, off, i, j)
-    with pytest.raises(SimulationError, match="before factorize"):
+    bad = diag.copy()
+    bad[4, 0, 2] += 1.0
+    with pytest.raises(ValidationError, match="'diag' block 4 is not symmetric"):
+        chol.factorize(bad, off, i, j)
+    with pytest.raises(ValidationError, match="coords"):
+        chol.factorize(diag, off, i, j, coords[:, :1])
+    with pytest.raises(SimulationError, match="successful factorize"):
         chol.solve(np.zeros(3 * n))
-    chol.factorize(diag, off, i, j)
+    chol.factorize(diag, off, i, j, coords)
+    for rhs in (np.zeros(3 * n + 1), np.float64(1.0), np.zeros((3 * n, 2, 2))):
+        with pytest.raises(ValidationError, match="rhs"):
+            chol.solve(rhs)
     with pytest.raises(ValidationError, match="rhs"):
-        chol.solve(np.zeros(3 * n + 1))
+        chol.solve(np.ones(3 * n) * 1j)
+    assert chol.solve(np.zeros((3 * n, 0))).shape == (3 * n, 0)
     with pytest.raises(ValidationError, match="ordering"):
         BlockCholesky(n, ordering="amd")
+    for kw in ({"leaf_size": 0}, {"max_extra": -1}, {"reorder_growth": 0.5}, {"reorder_interval": 0}):
+        with pytest.raises(ValidationError, match=next(iter(kw))):
+            BlockCholesky(n, **kw)
+    with pytest.raises(ValidationError, match="'n'"):
+        BlockCholesky(0)
 
 
 def test_metis_order_is_a_permutation_of_every_graph():
@@ -388,7 +457,8 @@ def test_engine_steps_with_cholesky_and_superlu_agree():
     assert a.engine.solver.cholesky.n_factorizations > 0 and b.engine.solver.cholesky is None
 
 
-def test_config_names_the_solver_and_checkpoints_reject_a_broken_solver_state(tmp_path):
+@pytest.mark.parametrize("damage", ["solver_order", "solver_tree_perm", "solver_tree_parent"])
+def test_config_names_the_solver_and_checkpoints_reject_a_broken_solver_state(tmp_path, damage):
     from contactnet.errors import ConfigError, FormatError
     from contactnet.simulators.lfdem2d import Simulation, SimulationConfig, checkpoint_path
 
@@ -402,7 +472,11 @@ def test_config_names_the_solver_and_checkpoints_reject_a_broken_solver_state(tm
     with np.load(ckpt) as z:
         arrays = {k: z[k] for k in z.files}
     assert "solver_order" in arrays and "solver_tree_perm" in arrays
-    arrays["solver_order"] = arrays["solver_order"][:-1]
+    if damage == "solver_tree_parent":
+        arrays[damage] = arrays[damage].copy()
+        arrays[damage][-1] = 0
+    else:
+        arrays[damage] = arrays[damage][:-1]
     with open(ckpt, "wb") as fh:
         np.savez(fh, **arrays)
     with pytest.raises(FormatError, match="solver state") as info:

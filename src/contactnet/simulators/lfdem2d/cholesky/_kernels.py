@@ -4,7 +4,7 @@ geometric nested dissection) used for the engine's resistance matrix.
 Particles are the graph's vertices; each owns a dense 3x3 block of the
 matrix (``U_x, U_y, omega``).  Orderings and trees are on particles,
 fronts and factors on the 3 dofs per particle.  Slow references:
-``tests/naive.py`` (section "cholesky").
+``tests/naive.py`` (section "sparse Cholesky").
 """
 
 from __future__ import annotations
@@ -278,8 +278,9 @@ def symbolic(perm, start, end, parent, ptr, nbr, pi, pj):
     supernode ``s``'s dense panel (rows: own then struct dofs, columns: own
     dofs) starts at ``panel_ptr[s]``.  ``status`` is ``-1`` when the tree
     is valid, otherwise the supernode at which a row structure reached
-    outside its ancestors (the graph has an edge the tree cannot hold;
-    the other outputs are then empty).
+    outside its ancestors or a parent that does not come after its child
+    (the graph has an edge the tree cannot hold, or the tree is broken;
+    ``struct``, ``pair_ptr``, ``pair`` and ``panel_ptr`` are then empty).
     """
     n = perm.shape[0]
     ns = start.shape[0]
@@ -290,6 +291,11 @@ def symbolic(perm, start, end, parent, ptr, nbr, pi, pj):
     for s in range(ns):
         for t in range(start[s], end[s]):
             owner[t] = s
+    for s in range(ns):
+        if parent[s] != -1 and (parent[s] <= s or parent[s] >= ns):
+            empty = np.zeros(ns + 1, np.int64)
+            return s, iperm, empty, empty[:0].copy(), empty.copy(), empty[:0].copy(), empty.copy(), \
+                empty[:0].copy(), empty.copy(), 0.0
     child_ptr = np.zeros(ns + 1, np.int64)
     for s in range(ns):
         if parent[s] >= 0:
@@ -674,8 +680,9 @@ def supernodes(parent, counts, max_extra, max_size):
     parent and either the structures nest exactly (fundamental supernode:
     ``counts[t] == counts[t + 1] + 1``, ``counts`` = off-diagonal row count
     of each column) or the supernode has fewer than ``max_size`` columns and
-    the merge adds at most ``max_extra`` explicit zero rows to the column
-    (relaxed amalgamation).  Returns ``(start, end, sn_parent)``.
+    this merge adds at most ``max_extra`` explicit zero rows to the column
+    (relaxed amalgamation; the zeros accumulate along a chain of merges).
+    Returns ``(start, end, sn_parent)``.
     """
     n = parent.shape[0]
     head_of = np.empty(n, np.int64)

@@ -8,14 +8,18 @@ needs.  The routines are SciPy's ``scipy.linalg.cython_lapack`` /
 compiled kernels stay cacheable (a ctypes function pointer baked into a
 kernel would not be).  Every argument is a pointer (Fortran calling
 convention): a kernel passes ``array.ctypes.data``.  Arrays are C-ordered
-in the kernels, i.e. the transpose of what LAPACK sees.
+in the kernels, i.e. the transpose of what LAPACK sees.  With
+``NUMBA_DISABLE_JIT=1`` the same calls go through ctypes instead.
 """
 
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
 from llvmlite import ir
 from numba import types
+from numba.core import config as _numba_config
 from numba.extending import get_cython_function_address, intrinsic
 
 __all__ = ["addresses", "call5", "call10", "call11", "call13"]
@@ -79,3 +83,17 @@ def call13(typingctx, fn, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13
     args = (fn, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13)
     _check(args)
     return types.void(*args), _codegen(13)
+
+
+def _ctypes_caller(n_args):
+    """Plain-Python stand-in for the intrinsics (``NUMBA_DISABLE_JIT=1``)."""
+    def call(fn, *args):
+        if len(args) != n_args:
+            raise TypeError(f"expected {n_args} pointer arguments, got {len(args)}")
+        proto = ctypes.CFUNCTYPE(None, *([ctypes.c_void_p] * n_args))
+        proto(int(fn))(*[ctypes.c_void_p(int(a)) for a in args])
+    return call
+
+
+if _numba_config.DISABLE_JIT:   # pragma: no cover - exercised by the NUMBA_DISABLE_JIT test run
+    call5, call10, call11, call13 = (_ctypes_caller(k) for k in (5, 10, 11, 13))

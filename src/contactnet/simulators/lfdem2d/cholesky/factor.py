@@ -6,7 +6,7 @@ import warnings
 
 import numpy as np
 
-from contactnet._validation import as_float_array, as_index_array, check_length
+from contactnet._validation import as_float_array, as_index_array, check_length, check_scalar
 from contactnet.errors import SimulationError, ValidationError
 
 from . import _kernels, _lapack
@@ -70,22 +70,23 @@ class BlockCholesky:
     ordering : {"auto", "metis", "geometric"}
         "auto": METIS when pymetis imports and ``n >= 64``, else geometric.
     reorder_growth : float
-        Re-order when the flop count exceeds this factor times the count
-        right after the last ordering.
+        Re-order when the flop count exceeds this factor (>= 1) times the
+        count right after the last ordering.
     reorder_interval : int
-        Re-order at least every this many factorisations.
+        Re-order at least every this many factorisations (>= 1).
     leaf_size : int
         Largest part the geometric dissection leaves undivided.
     max_extra, max_size : int
         Relaxed supernode amalgamation: a column joins its parent's
-        supernode when that adds at most ``max_extra`` zero rows and the
+        supernode when that merge adds at most ``max_extra`` zero rows to
+        the column (zeros accumulate along a chain of merges) and the
         supernode has fewer than ``max_size`` particles (exactly nested
         columns always join).
 
     Raises
     ------
     ValidationError
-        Unknown ``ordering``.
+        Unknown ``ordering``, ``n < 1`` or an out-of-range parameter.
 
     Notes
     -----
@@ -99,7 +100,11 @@ class BlockCholesky:
                  reorder_interval: int = 500, leaf_size: int = 8, max_extra: int = 2, max_size: int = 32):
         if ordering not in ORDERINGS:
             raise ValidationError(f"ordering must be one of {ORDERINGS}; got {ordering!r}", name="ordering")
-        self.n = int(n)
+        self.n = int(check_scalar(n, "n", positive=True))
+        for name, value, low in (("reorder_growth", reorder_growth, 1.0), ("reorder_interval", reorder_interval, 1),
+                                 ("leaf_size", leaf_size, 1), ("max_extra", max_extra, 0), ("max_size", max_size, 1)):
+            if not value >= low:
+                raise ValidationError(f"'{name}' must be >= {low} (got {value})", name=name)
         if ordering == "auto":
             ordering = "metis" if (_metis_module() is not None and self.n >= _METIS_MIN) else "geometric"
         if ordering == "metis" and _metis_module() is None:   # pragma: no cover
@@ -120,6 +125,7 @@ class BlockCholesky:
         self._since_order = 0
         self._flops_at_order = 0.0
         self._sym = None
+        self._factored = False
         self._panel = None
         self._fns = _lapack.addresses()
 
@@ -190,7 +196,8 @@ class BlockCholesky:
         off : array_like, shape (m, 3, 3)
             Block ``A[i[e], j[e]]`` of each pair.
         i, j : array_like of int, shape (m,)
-            Pairs, each once, ``i != j``.
+            Pairs, ``i != j``, in either orientation; a pair given twice has
+            its blocks summed.
         coords : array_like, shape (n, 2), optional
             Particle positions, used by the geometric ordering only
             (without them it falls back to reverse Cuthill-McKee).
@@ -207,10 +214,18 @@ class BlockCholesky:
         j = as_index_array(j, "j", n)
         check_length("j", j, len(i), "pair")
         off = as_float_array(off, "off", shape=(len(i), 3, 3))
-        if np.any(i == j):
-            raise ValidationError("pairs (i, j) must join two different particles", name="i")
+        same = np.flatnonzero(i == j)
+        if len(same):
+            raise ValidationError(f"pairs (i, j) must join two different particles; pair {same[0]} is "
+                                  f"({i[same[0]]}, {j[same[0]]})", name="i", index=int(same[0]))
+        asym = np.abs(diag - diag.transpose(0, 2, 1)).max(axis=(1, 2)) > 1e-12 * np.abs(diag).max(axis=(1, 2))
+        if asym.any():
+            p = int(np.flatnonzero(asym)[0])
+            raise ValidationError(f"array 'diag' block {p} is not symmetric; the matrix must be symmetric",
+                                  name="diag", index=p)
         if coords is not None:
-            coords = as_float_array(coords, "coords", shape=(n, None))
+            coords = as_float_array(coords, "coords", shape=(n, 2))
+        self._factored = False
         self._analyse(i, j, coords)
         status, iperm, child_ptr, child, struct_ptr, struct, pair_ptr, pair, panel_ptr, _ = self._sym
         perm, start, end, _parent = self._tree
@@ -222,16 +237,21 @@ class BlockCholesky:
             who = np.sort(perm[start[bad]:end[bad]])
             raise SimulationError(f"the resistance matrix is not positive definite (pivot block of particles "
                                   f"{who[:8].tolist()}{' ...' if len(who) > 8 else ''})")
+        self._factored = True
         self.n_factorizations += 1
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """Solve ``A x = rhs`` for rhs of shape (3n,) or (3n, k); returns a new array."""
-        if self._sym is None:
-            raise SimulationError("solve() called before factorize()")
-        rhs = np.asarray(rhs, dtype=np.float64)
-        if rhs.shape[0] != 3 * self.n or rhs.ndim not in (1, 2):
+        if not self._factored:
+            raise SimulationError("solve() needs a successful factorize() first (none yet, or the last one "
+                                  "failed, or set_state() replaced the analysis)")
+        rhs = np.asarray(rhs)
+        if rhs.ndim not in (1, 2) or rhs.shape[0] != 3 * self.n:
             raise ValidationError(f"array 'rhs' has shape {rhs.shape}; expected ({3 * self.n},) or "
                                   f"({3 * self.n}, k)", name="rhs")
+        rhs = as_float_array(rhs, "rhs")
+        if rhs.size == 0:
+            return rhs.copy()
         cols = rhs.reshape(self.n, 3, -1)
         perm, start, end, _parent = self._tree
         struct_ptr, struct, panel_ptr = self._sym[4], self._sym[5], self._sym[8]
@@ -256,22 +276,66 @@ class BlockCholesky:
         return out
 
     def set_state(self, state: dict) -> None:
-        """Restore what :meth:`get_state` returned (an empty dict resets)."""
+        """Restore what :meth:`get_state` returned (an empty dict resets).
+
+        The arrays are checked (the order and the tree's permutation are
+        permutations of the particles, the supernodes partition them in
+        order, every parent comes after its child); the previous factor is
+        dropped, so :meth:`factorize` must run before the next solve.
+
+        Raises
+        ------
+        ValidationError
+            A missing or inconsistent array (named).
+        """
+        self._factored = False
+        self._sym = None
         if not state:
             self._order = None
             self._tree = None
             return
-        order = np.ascontiguousarray(state["order"], dtype=np.int64)
-        if order.shape != (self.n,) or not np.array_equal(np.sort(order), np.arange(self.n)):
-            raise ValidationError(f"saved solver order is not a permutation of {self.n} particles", name="order")
+        n = self.n
+
+        def arr(name):
+            if name not in state:
+                raise ValidationError(f"saved solver state has no array '{name}'", name=name)
+            a = np.asarray(state[name])
+            if a.ndim != 1 or (a.size and a.dtype.kind not in "iuf") or not np.all(np.isfinite(a)):
+                raise ValidationError(f"saved solver array '{name}' must be a finite 1-D numeric array", name=name)
+            return a
+
+        def permutation(name):
+            a = np.ascontiguousarray(arr(name), dtype=np.int64)
+            if a.shape != (n,) or not np.array_equal(np.sort(a), np.arange(n)):
+                raise ValidationError(f"saved solver array '{name}' is not a permutation of {n} particles",
+                                      name=name)
+            return a
+
+        order = permutation("order")
+        counters = arr("counters")
+        flops_at_order = arr("flops_at_order")
+        if counters.shape != (3,) or flops_at_order.shape != (1,) or np.any(counters < 0):
+            raise ValidationError("saved solver counters must be three non-negative integers and one flop count",
+                                  name="counters")
+        tree = None
+        if any(k.startswith("tree_") for k in state):
+            perm = permutation("tree_perm")
+            start, end, parent = (np.ascontiguousarray(arr("tree_" + k), dtype=np.int64)
+                                  for k in ("start", "end", "parent"))
+            ns = len(start)
+            ok = (ns > 0 and end.shape == (ns,) and parent.shape == (ns,) and start[0] == 0 and end[-1] == n
+                  and np.all(start < end) and np.array_equal(start[1:], end[:-1]))
+            if ok:
+                idx = np.arange(ns)
+                ok = bool(np.all((parent == -1) | ((parent > idx) & (parent < ns))))
+            if not ok:
+                raise ValidationError("saved solver tree is inconsistent (supernodes must partition the particles "
+                                      "in order and every parent must come after its child)", name="tree_start")
+            tree = (perm, start, end, parent)
         self._order = order
-        self._since_order, self.n_orderings, self.n_trees = (int(v) for v in state["counters"])
-        self._flops_at_order = float(state["flops_at_order"][0])
-        if "tree_perm" in state:
-            self._tree = tuple(np.ascontiguousarray(state["tree_" + k], dtype=np.int64)
-                               for k in ("perm", "start", "end", "parent"))
-        else:
-            self._tree = None
+        self._since_order, self.n_orderings, self.n_trees = (int(v) for v in counters)
+        self._flops_at_order = float(flops_at_order[0])
+        self._tree = tree
 
     @property
     def factor_size(self) -> int:
