@@ -182,20 +182,21 @@ def test_resume_after_sigkill_continues_the_same_trajectory(tmp_path):
     ref_path = str(tmp_path / "ref.h5")
     Simulation(SimulationConfig(**_CFG)).run(_TARGET, store=ref_path, quiet=True)
     path = str(tmp_path / "killed.h5")
-    # The child sleeps 2 ms after every step (the trajectory does not depend on it) so that the
-    # kill lands mid-run however fast the machine is; the kill time itself stays random.
+    # The child sleeps 5 ms after every step (the trajectory does not depend on it) so that the
+    # kill lands mid-run however fast the engine and the machine are (>= ~2 s of run left after
+    # the first checkpoint); the kill time itself stays random.
     script = textwrap.dedent(f"""
         import time
         from contactnet.simulators.lfdem2d import Simulation, SimulationConfig
         Simulation(SimulationConfig(**{_CFG!r})).run({_TARGET}, store={path!r}, quiet=True,
-                                                     step_callback=lambda state, data: time.sleep(0.002))
+                                                     step_callback=lambda state, data: time.sleep(0.005))
     """)
     proc = subprocess.Popen([sys.executable, "-c", script])
     ckpt = checkpoint_path(path)
     deadline = time.monotonic() + 120
     while not os.path.exists(ckpt) and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.02)
-    time.sleep(float(np.random.default_rng().uniform(0.3, 1.5)))
+    time.sleep(float(np.random.default_rng().uniform(0.2, 1.0)))
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL, "the run finished before it could be killed"

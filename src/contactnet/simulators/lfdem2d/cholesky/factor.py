@@ -169,10 +169,11 @@ class BlockCholesky:
             if ok:
                 self._tree = (perm, start, end, parent)
                 self.n_retrees += 1
-            else:
+                sym = _kernels.symbolic(perm, start, end, parent, ptr, nbr, i, j)
+            if sym[0] >= 0:
                 self._new_tree(ptr, nbr, i, j)
-            perm, start, end, parent = self._tree
-            sym = _kernels.symbolic(perm, start, end, parent, ptr, nbr, i, j)
+                perm, start, end, parent = self._tree
+                sym = _kernels.symbolic(perm, start, end, parent, ptr, nbr, i, j)
             if sym[0] >= 0:   # pragma: no cover - a tree from the graph's own elimination tree always holds it
                 raise SimulationError("internal error: the elimination tree does not hold the particle graph")
         flops = float(sym[9])
