@@ -95,9 +95,9 @@ class SimulationConfig:
         Hard limit on the number of steps of one :meth:`Simulation.run`.
     solver : {"cholesky", "superlu"}
         Linear solver of the force balance (:class:`.solver.ResistanceSolver`):
-        the supernodal Cholesky factorisation on a METIS order (default,
-        cost per step ~linear in N up to 10^4) or SciPy's SuperLU (the
-        reference; ~N^1.4).  Both solve to round-off; trajectories agree
+        the supernodal Cholesky factorisation on a METIS order (default;
+        cost per step ~N^1.1 up to N = 2x10^4) or SciPy's SuperLU (the
+        reference; ~N^1.3, 4x slower at N = 10^4).  Both solve to round-off; trajectories agree
         until chaos amplifies the round-off.
 
     Raises
