@@ -86,20 +86,9 @@ def child(n, steps, pre_steps, solver, pre_strain=0.0):
     from contactnet.simulators.lfdem2d import Simulation
 
     t0 = time.process_time()
-    sim = Simulation(_config(n, 0, solver=solver))
+    sim = Simulation(_config(n, 0, solver=solver, max_steps=None if pre_strain > 0 else pre_steps))
     t_init = time.process_time() - t0
-    count = []
-
-    def pre(st, d):
-        count.append(1)
-        if len(count) >= pre_steps:
-            raise _Stop
-
-    try:
-        sim.run(pre_strain if pre_strain > 0 else 10.0, quiet=True,
-                step_callback=None if pre_strain > 0 else pre)
-    except _Stop:
-        pass
+    sim.run(pre_strain if pre_strain > 0 else 10.0, quiet=True)
     engine = sim.engine
     state = sim.state
     per_step = []

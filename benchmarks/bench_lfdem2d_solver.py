@@ -57,10 +57,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_lfdem2d import _config  # noqa: E402
 
 
-class _Stop(Exception):
-    """Ends a pre-shear run after a given number of steps."""
-
-
 class TimedDirect:
     """The engine's ResistanceSolver (``method``: "cholesky" or "superlu"),
     with its time and residuals recorded."""
@@ -195,18 +191,8 @@ def _run(engine, state, solver, steps):
 def compare(n, pre, steps, rebuild, maxiter, rtol, amg=True):
     from contactnet.simulators.lfdem2d import Simulation
 
-    sim = Simulation(_config(n, 0, solver="superlu"))
-    count = [0]
-
-    def cb(_st, _d):
-        count[0] += 1
-        if count[0] >= pre:
-            raise _Stop
-
-    try:
-        sim.run(10.0, quiet=True, step_callback=cb)
-    except _Stop:
-        pass
+    sim = Simulation(_config(n, 0, solver="superlu", max_steps=pre))
+    sim.run(10.0, quiet=True)
     engine = sim.engine
     state0 = sim.state.copy()
     solvers = {"superlu": TimedDirect(n, "superlu"), "cholesky": TimedDirect(n, "cholesky")}

@@ -12,27 +12,19 @@ from __future__ import annotations
 import numpy as np
 
 from contactnet._numba import njit
+from contactnet.network._kernels import csr_from_pairs
 
 from ._lapack import call5, call10, call11, call13
 
 
 @njit
 def adjacency(n, i, j):
-    """Symmetric particle adjacency ``(ptr, nbr)`` (CSR) of the pairs ``(i, j)``."""
-    m = i.shape[0]
-    ptr = np.zeros(n + 1, np.int64)
-    for e in range(m):
-        ptr[i[e] + 1] += 1
-        ptr[j[e] + 1] += 1
-    for p in range(n):
-        ptr[p + 1] += ptr[p]
-    fill = ptr[:-1].copy()
-    nbr = np.empty(2 * m, np.int64)
-    for e in range(m):
-        nbr[fill[i[e]]] = j[e]
-        fill[i[e]] += 1
-        nbr[fill[j[e]]] = i[e]
-        fill[j[e]] += 1
+    """Symmetric particle adjacency ``(ptr, nbr)`` (CSR, rows sorted) of the
+    pairs ``(i, j)``: :func:`contactnet.network._kernels.csr_from_pairs`
+    with its outputs allocated (a pair given twice appears twice)."""
+    ptr = np.empty(n + 1, np.int64)
+    nbr = np.empty(2 * i.shape[0], np.int64)
+    csr_from_pairs(n, i, j, ptr, nbr)
     return ptr, nbr
 
 
