@@ -56,9 +56,12 @@ between the planes is 0.69 (0.70 over the time series), as the paper
 reports.  In a steady flow the time-averaged ``p`` and ``tau`` are the same
 at every height; here ``p`` dips 10 % below the load per area in the middle
 because in all five frames the planes are approaching each other (at 0.2 to
-0.8 ``V``): the gap oscillates by a few hundredths of ``d`` with a period of a
-third of the frame interval, locked to it, so every frame catches the same
-phase of that oscillation, when the packing is not in force balance along z.  ``tau`` is well below its long-time value (the dotted
+0.8 ``V``): the gap oscillates by a few hundredths of ``d`` at the passage
+time of the planes' bump lattice, ``d/(2V)`` (neighbouring rows of a plane
+are offset by ``d/2``), and this run's frame interval, 20000 steps, is 2.995
+passage times, so every frame catches the same phase of that oscillation,
+when the packing is not in force balance along z.  (The scene's default
+interval, 9000 steps, walks through the cycle; see :doc:`/lammps_scenes`.)  ``tau`` is well below its long-time value (the dotted
 line), as the friction of the five frames is below that of the whole
 second half; the long-time friction, 0.14, is around but below the paper's
 0.2 for a run about a thousand times shorter.

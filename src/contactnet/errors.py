@@ -19,6 +19,7 @@ __all__ = [
     "SchemaError",
     "TruncatedFileWarning",
     "EmptyFileWarning",
+    "StroboscopicFramesWarning",
     "InputFileError",
     "InputFileNotFoundError",
     "InputIsADirectoryError",
@@ -131,6 +132,20 @@ class EmptyFileWarning(TruncatedFileWarning):
     See Also
     --------
     TruncatedFileWarning : a file cut inside a frame
+    """
+
+
+class StroboscopicFramesWarning(UserWarning):
+    """A run's frames sample a periodic motion of the system at (nearly) one phase only.
+
+    Raised by the ``bumpy_shear3d`` LAMMPS scene when its frame interval is
+    close to a whole number of passages of the planes' bump lattice (or to a
+    half): time averages over such frames (profiles, stresses) see one phase
+    of the oscillation that passage drives and are biased by it.
+
+    See Also
+    --------
+    contactnet.simulators.lammps.BumpyShear3D.frame_phase_gap : the measure behind it
     """
 
 

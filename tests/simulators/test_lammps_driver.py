@@ -70,6 +70,44 @@ def test_seed_defaults():
     assert y3.replace(L=4).n_particles == 64 and y2.replace(L=4).n_particles == 16
 
 
+def _phase_gap_naive(cfg, steps):
+    """Widest unsampled arc of the passage cycle, by brute force over 10^5 points of the cycle."""
+    frames = np.arange(cfg.frame_every, steps + 1, cfg.frame_every)
+    phases = (frames * cfg.timestep / (0.5 / cfg.wall_velocity)) % 1.0
+    grid = np.linspace(0.0, 1.0, 100001)[:-1]
+    dist = np.min(np.abs(((grid[:, None] - phases[None, :]) + 0.5) % 1.0 - 0.5), axis=1)   # to the nearest frame
+    return 2 * dist.max()                                    # the widest gap is twice the farthest point's distance
+
+
+@pytest.mark.parametrize("every, steps", [(9000, 600000), (20000, 600000), (10000, 600000), (20000, 100000),
+                                          (7000, 250000)])
+def test_bumpy_frame_phase_gap(every, steps):
+    cfg = scene("bumpy_shear3d", frame_every=every, checkpoint_every=every * 10)
+    assert cfg.passage_time == 0.5                          # d / (2V): rows of the layer offset by d/2
+    assert cfg.frame_phase_gap(steps) == pytest.approx(_phase_gap_naive(cfg, steps), abs=2e-5)
+
+
+def test_bumpy_frames_warn_when_they_see_one_phase():
+    import warnings
+
+    from contactnet.errors import StroboscopicFramesWarning
+
+    strobe = scene("bumpy_shear3d", frame_every=20000, checkpoint_every=100000)   # 2.995 passage times
+    with pytest.warns(StroboscopicFramesWarning, match=r"20000 steps are 2\.9953 passage times.*86%.*15905"):
+        strobe.build_deck(600000)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", StroboscopicFramesWarning)
+        scene("bumpy_shear3d").build_deck(600000)          # the default walks through the cycle
+        strobe.build_deck(300000)                           # 15 frames: too few to judge
+        strobe.replace(wall_velocity=0.0).build_deck(600000)
+        scene("bumpy_shear3d", frame_every=0).build_deck(600000)
+    assert math.isnan(strobe.replace(wall_velocity=0.0).frame_phase_gap(600000))
+    assert math.isnan(scene("bumpy_shear3d", frame_every=0).frame_phase_gap(600000))
+    # the suggested interval does walk through the cycle
+    better = scene("bumpy_shear3d", frame_every=15905, checkpoint_every=159050)
+    assert better.frame_phase_gap(600000) < 0.1
+
+
 def test_config_round_trip():
     cfg = scene("yield_ms3d", L=4, Sigma=0.12, seed=3)
     assert type(cfg).from_dict(cfg.to_dict()) == cfg

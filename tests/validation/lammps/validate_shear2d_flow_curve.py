@@ -44,6 +44,8 @@ def main(argv=None):
     ap.add_argument("--stresses", type=float, nargs="+", default=None,
                     help="stress control instead: target shear stresses (each run --steps steps)")
     ap.add_argument("--steps", type=int, default=200000)
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="stress control: independent starts (seeds 0, 1, ...) per point, averaged per target")
     args = ap.parse_args(argv)
     if args.stresses:
         return stress_controlled(args)
@@ -94,11 +96,30 @@ def fit_granular_model(sigma, rate):
     return a, b, c, GranularFlowCurve(max(a, 1e-300), max(b, 0.0), max(c, 1e-300))
 
 
+def per_target(target, sigma, rate, rate_min=1.5e-7):
+    """Means over the starts of each target stress, over the starts that flowed (rate above the controller's floor).
+
+    Returns the sorted targets, the mean stress and mean rate of the flowing
+    starts (the jammed value where none flowed), the number of flowing starts
+    and the standard error of the mean rate (NaN with fewer than two).
+    """
+    out = []
+    for t in np.unique(target):
+        at = target == t
+        flow = at & (rate > rate_min)
+        use = flow if flow.any() else at
+        n = int(flow.sum())
+        sem = float(np.std(rate[use], ddof=1) / np.sqrt(n)) if n >= 2 else float("nan")
+        out.append((t, float(np.mean(sigma[use])), float(np.mean(rate[use])), n, sem))
+    t, s, r, n, e = (np.array(c) for c in zip(*out))
+    return t, s, r, n.astype(int), e
+
+
 def stress_controlled(args):
     """rate(sigma) from stress-controlled runs (mean rate over the second half of each run) and the model fit."""
     base = LammpsRunSpec("shear2d_inertial", {"n_particles": args.n, "mu": args.mu, "frame_every": 0,
                                               "checkpoint_every": 0}, args.steps)
-    table = lammps_sweep(base, {"phi": args.phi, "stress": args.stresses}, args.outdir,
+    table = lammps_sweep(base, {"phi": args.phi, "stress": args.stresses}, args.outdir, repeats=args.repeats,
                          executor=Executor(workers=args.workers), name="stress_controlled")
     cols = table.columns
     import matplotlib
@@ -110,13 +131,12 @@ def stress_controlled(args):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     for phi in sorted(set(cols["phi"].tolist())):
         sel = cols["phi"] == phi
-        sigma, rate = cols["shear_stress"][sel], cols["rate"][sel]
-        target = cols["stress"][sel]
-        order = np.argsort(target)
-        sigma, rate, target = sigma[order], rate[order], target[order]
+        target, sigma, rate, n_flow, rate_sem = per_target(cols["stress"][sel], cols["shear_stress"][sel],
+                                                            cols["rate"][sel])
         entry = {"target": target.tolist(), "shear_stress": sigma.tolist(), "rate": rate.tolist(),
-                 "rate_decreases_with_stress": bool(np.any(np.diff(rate) < 0))}
-        jammed = rate <= 1.5e-7                      # pinned at the controller's rate_min: no flow at sigma*
+                 "rate_sem": rate_sem.tolist(), "flowing_starts": n_flow.tolist(),
+                 "starts": int(args.repeats), "rate_decreases_with_stress": bool(np.any(np.diff(rate) < 0))}
+        jammed = n_flow == 0                         # every start pinned at the controller's rate_min
         ok = ~jammed
         entry["jammed_targets"] = target[jammed].tolist()
         (points,) = ax.loglog(sigma[ok], rate[ok], "o", label=f"phi = {phi:g}")

@@ -26,11 +26,12 @@ Units: ``d``, ``rho_p`` and ``V`` (times in ``d/V``, forces in
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from ...errors import ConfigError
+from ...errors import ConfigError, StroboscopicFramesWarning
 from .config import SceneConfig, check_number
 from .deck import (CHECKPOINT_INCLUDE, DATA_FILE, FRAME_INCLUDE, SCRIPT, Deck, OutputPlan, checkpoint_line, chunk_loop,
                    header, lmp_number, output_setup, timeseries_fix)
@@ -118,6 +119,12 @@ class BumpyShear3D(SceneConfig):
         The flowing spheres start at rest at random positions (random
         sequential placement) in the gap that gives this solid fraction.
         Default 0.25.
+    frame_every, checkpoint_every : int
+        As for every scene, but 9000 and 90000 steps by default: 9000 steps
+        (0.674 d/V with the default time step) is 1.35 passage times of the
+        planes (``passage_time``), so successive frames walk through the
+        cycle of the bump lattice instead of catching one phase of it (see
+        Notes).
 
 
     See Also
@@ -139,6 +146,20 @@ class BumpyShear3D(SceneConfig):
     ``wall_tangential_force`` ``(F_x,bottom - F_x,top) / 2`` (both positive
     when the flow pushes the planes apart and drags them back), and the
     driver adds ``mu_macro`` = tangential / normal of each row.
+
+    Frames and the bump lattice: neighbouring rows of a plane's hexagonal
+    layer are offset by half a sphere spacing along x, so the flow next to a
+    plane moving at ``V`` is bumped every ``passage_time = d / (2V)``, and
+    once it orders the gap oscillates at that period (in the paper's system
+    at F_z = 24000 and mu_p = 0.01, by about 0.04 d, with the planes'
+    relative velocity swinging by +-0.6 V).  Frames taken every whole number
+    of passage times (or half-numbers) all catch the same phase of it, so
+    that averages over frames are biased: 20000 steps with the default
+    time step is 2.995 passage times, and in such frames the planes were
+    always approaching each other and the mid-gap pressure was 10 % below the
+    load.  ``build_deck`` warns (:class:`~contactnet.errors.StroboscopicFramesWarning`)
+    when the frames of a run (16 or more) leave more than a quarter of the
+    cycle unsampled (``frame_phase_gap``).
 
     References
     ----------
@@ -169,6 +190,8 @@ class BumpyShear3D(SceneConfig):
     plate_ny: int = 12
     collision_steps: float = 50.0
     initial_solid_fraction: float = 0.25
+    frame_every: int = 9000
+    checkpoint_every: int = 90000
 
     def __post_init__(self):
         super().__post_init__()
@@ -219,6 +242,82 @@ class BumpyShear3D(SceneConfig):
     def lengths(self) -> tuple:
         """``(L_x, L_y)``."""
         return float(self.plate_nx), self.plate_ny * math.sqrt(3) / 2
+
+    @property
+    def passage_time(self) -> float:
+        """Time in which a plane moves by half its sphere spacing, ``d / (2V)`` (inf when ``V = 0``).
+
+        The period at which the offset rows of a plane's hexagonal layer pass
+        a grain at rest: the period of the gap oscillation the planes drive.
+
+        See Also
+        --------
+        frame_phase_gap : how well a run's frames sample that cycle.
+        """
+        return math.inf if self.wall_velocity == 0 else 0.5 / self.wall_velocity
+
+    def frame_phase_gap(self, steps: int, start: int = 0) -> float:
+        """The largest part of the passage cycle that no frame of a run samples.
+
+        Parameters
+        ----------
+        steps : int
+            Last step of the run.
+        start : int
+            Step the run (or its resumed part) starts from.
+
+        Returns
+        -------
+        float
+            In (0, 1]: the widest circular gap between the phases
+            ``(step * timestep / passage_time) mod 1`` of the frames taken
+            every ``frame_every`` steps after ``start``; NaN with fewer than
+            two such frames or with planes at rest.  About ``1 / n_frames``
+            for frames spread over the cycle, near 1 for frames that all see
+            the same phase.  O(n_frames log n_frames).
+
+        See Also
+        --------
+        passage_time : the cycle.
+        build_deck : warns when the gap is above 1/4.
+
+        Examples
+        --------
+        >>> cfg = BumpyShear3D()
+        >>> round(cfg.frame_phase_gap(600000), 2)                     # the default 9000 steps
+        0.04
+        >>> cfg = cfg.replace(frame_every=20000, checkpoint_every=100000)     # 2.995 passage times
+        >>> round(cfg.frame_phase_gap(600000), 2)
+        0.86
+        """
+        steps = int(steps)
+        start = int(start)
+        if not self.frame_every or not math.isfinite(self.passage_time):
+            return math.nan
+        first = (start // self.frame_every + 1) * self.frame_every
+        frame_steps = np.arange(first, steps + 1, self.frame_every, dtype=np.float64)
+        if len(frame_steps) < 2:
+            return math.nan
+        phase = np.sort(np.mod(frame_steps * (self.timestep / self.passage_time), 1.0))
+        gaps = np.diff(np.concatenate([phase, phase[:1] + 1.0]))
+        return float(gaps.max())
+
+    def _check_frame_phases(self, steps: int, start: int) -> None:
+        """Warn when 16 or more frames leave more than a quarter of the passage cycle unsampled."""
+        if not self.frame_every or (steps - start) // self.frame_every < 16:
+            return
+        gap = self.frame_phase_gap(steps, start)
+        if not gap > 0.25:
+            return
+        per_frame = self.frame_every * self.timestep / self.passage_time
+        better = max(1, int(per_frame)) + 0.382                 # advance the phase by ~the golden section
+        suggestion = int(round(better * self.passage_time / self.timestep))
+        warnings.warn(StroboscopicFramesWarning(
+            f"bumpy_shear3d: frames every {self.frame_every} steps are {per_frame:.4f} passage times of the planes' "
+            f"bump lattice (d/(2V) = {self.passage_time:g} d/V), so the frames of this run leave {gap:.0%} of "
+            f"its cycle unsampled and averages over them (profiles, stresses) see one phase of the gap "
+            f"oscillation; frame_every = {suggestion} (with checkpoint_every a multiple of it) walks through "
+            f"the cycle"), stacklevel=3)
 
     def units(self) -> dict:
         """Units of the stored quantities (run metadata)."""
@@ -312,6 +411,7 @@ class BumpyShear3D(SceneConfig):
         end = steps
         if end <= start:
             raise ConfigError(f"the run already reached step {start}; ask for more steps to continue it")
+        self._check_frame_phases(end, start)
 
         lines.append("group           flowing type 1\ngroup           bottom_plane type 2\n"
                      "group           top_plane type 3\ngroup           planes type 2 3\n")
