@@ -298,8 +298,9 @@ def test_extending_a_finished_run(runtime, tmp_path):
         assert [st.frame_info(k)["timestep"] for k in range(len(st))] == [4000, 5000, 6000, 7000]
         assert st.metadata["final_step"] == 7000 and st.metadata["launch"] == 1
     other = LammpsSimulation(cfg.replace(rate=0.02), runtime=runtime)
-    with pytest.raises(ConfigError, match="another configuration"):
+    with pytest.raises(ConfigError, match=r"another configuration: rate=0\.01 \(now 0\.02\)") as info:
         other.run(5000, path, resume=True, quiet=True)
+    assert "frame_every" not in str(info.value)              # only what differs is named
 
 
 class _Slow(Shear2DInertial):

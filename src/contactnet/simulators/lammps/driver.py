@@ -536,9 +536,15 @@ class LammpsSimulation:
             raise ConfigError(f"{store} has no LAMMPS work directory ({work}) to resume from; use overwrite to "
                               "start afresh")
         record = json.loads(run_file.read_text())
-        if record.get("scene") != self.scene.name or record.get("config") != _jsonable(self.scene.to_dict()):
-            raise ConfigError(f"the run of {store} was made with another configuration ({record.get('scene')}: "
-                              f"{record.get('config')}); resume it with the same scene parameters or use overwrite")
+        now = _jsonable(self.scene.to_dict())
+        if record.get("scene") != self.scene.name or record.get("config") != now:
+            before = record.get("config") or {}
+            diff = [f"{k}={before.get(k)!r} (now {now.get(k)!r})" for k in sorted(set(before) | set(now))
+                    if before.get(k) != now.get(k)]
+            what = (f"scene {record.get('scene')!r}" if record.get("scene") != self.scene.name
+                    else "; ".join(diff))
+            raise ConfigError(f"the run of {store} was made with another configuration: {what}; resume it with the "
+                              f"same scene parameters (--set KEY=VALUE) or use overwrite")
         entries = checkpoints(work)
         if not entries:
             raise ConfigError(f"the run of {store} wrote no checkpoint yet ({work / CHECKPOINTS}); use overwrite to "
