@@ -14,6 +14,13 @@ rates (each point for the same strain), fits the granular model of
     nice -n 19 .venv/bin/python tests/validation/lammps/validate_shear2d_flow_curve.py \\
         --outdir /path/to/runs --phi 0.78 0.80 0.82 --rates 1e-3 3e-3 1e-2 3e-2 1e-1 --strain 3 --n 400
 
+Stress control instead (``--stresses``), with independent starts averaged
+per target (``--repeats``) and the rate each run starts from
+(``--initial-rate``)::
+
+    nice -n 19 .venv/bin/python tests/validation/lammps/validate_shear2d_flow_curve.py \\
+        --outdir /path/to/runs --phi 0.786 --stresses 6e-4 1e-3 2e-3 --repeats 4 --steps 200000
+
 Re-running reuses finished points.  Results: ``tests/validation/lammps/README.md``.
 """
 
@@ -44,15 +51,17 @@ def main(argv=None):
     ap.add_argument("--stresses", type=float, nargs="+", default=None,
                     help="stress control instead: target shear stresses (each run --steps steps)")
     ap.add_argument("--steps", type=int, default=200000)
+    ap.add_argument("--initial-rate", type=float, default=None,
+                    help="stress control: the rate each run starts from (the scene's default: 1e-3)")
     ap.add_argument("--repeats", type=int, default=1,
-                    help="stress control: independent starts (seeds 0, 1, ...) per point, averaged per target")
+                    help="independent starts (seeds 0, 1, ...) per point, averaged per rate or target")
     args = ap.parse_args(argv)
     if args.stresses:
         return stress_controlled(args)
     base = LammpsRunSpec("shear2d_inertial", {"n_particles": args.n, "mu": args.mu, "frame_every": 0,
                                               "checkpoint_every": 0}, None)
     table = lammps_sweep(base, {"phi": args.phi, "rate": args.rates}, args.outdir, strain=args.strain,
-                         executor=Executor(workers=args.workers), name="flow_curve")
+                         repeats=args.repeats, executor=Executor(workers=args.workers), name="flow_curve")
     cols = table.columns
     summary = {}
     import matplotlib
@@ -63,11 +72,15 @@ def main(argv=None):
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for phi in sorted(set(cols["phi"].tolist())):
         sel = cols["phi"] == phi
-        rate, sigma, press = cols["rate"][sel], cols["shear_stress"][sel], cols["pressure"][sel]
-        order = np.argsort(rate)
-        rate, sigma, press = rate[order], sigma[order], press[order]
+        rate = np.unique(cols["rate"][sel])                     # means over the starts of each rate
+        at = [sel & (cols["rate"] == r) for r in rate]
+        sigma = np.array([cols["shear_stress"][m].mean() for m in at])
+        press = np.array([cols["pressure"][m].mean() for m in at])
+        sigma_sem = np.array([cols["shear_stress"][m].std(ddof=1) / np.sqrt(m.sum()) if m.sum() > 1 else np.nan
+                              for m in at])
         decreasing = bool(np.any(np.diff(sigma) < 0))
         summary[f"phi={phi:g}"] = {"rate": rate.tolist(), "shear_stress": sigma.tolist(), "pressure": press.tolist(),
+                                   "shear_stress_sem": sigma_sem.tolist(), "starts": int(args.repeats),
                                    "mu_eff": (sigma / press).tolist(), "stress_decreases_with_rate": decreasing}
         axes[0].loglog(rate, sigma, "o-", label=f"phi = {phi:g}")
         axes[1].loglog(sigma, rate, "o-", label=f"phi = {phi:g}")
@@ -117,8 +130,10 @@ def per_target(target, sigma, rate, rate_min=1.5e-7):
 
 def stress_controlled(args):
     """rate(sigma) from stress-controlled runs (mean rate over the second half of each run) and the model fit."""
-    base = LammpsRunSpec("shear2d_inertial", {"n_particles": args.n, "mu": args.mu, "frame_every": 0,
-                                              "checkpoint_every": 0}, args.steps)
+    params = {"n_particles": args.n, "mu": args.mu, "frame_every": 0, "checkpoint_every": 0}
+    if args.initial_rate is not None:
+        params["initial_rate"] = args.initial_rate
+    base = LammpsRunSpec("shear2d_inertial", params, args.steps)
     table = lammps_sweep(base, {"phi": args.phi, "stress": args.stresses}, args.outdir, repeats=args.repeats,
                          executor=Executor(workers=args.workers), name="stress_controlled")
     cols = table.columns

@@ -117,7 +117,10 @@ class Shear2DInertial(SceneConfig):
     state and the rate jumps to a stable branch, as the stress jumps of
     stress-controlled experiments do (the unstable branch is reached by
     rate control).  A rate pinned at ``rate_min`` means the system does
-    not flow at ``sigma*`` (jammed).
+    not flow at ``sigma*`` (jammed).  The rate stays positive, so a jammed
+    packing keeps the stress it held when it stopped flowing: its measured
+    stress can stay above ``sigma*`` and is then not a point of the flow
+    curve.
 
     Time series (``timeseries`` table, means over each row's interval):
     ``shear_stress`` ``sigma_xy = -P_xy`` and ``pressure``
