@@ -6,7 +6,7 @@ import threading
 
 import pytest
 
-from contactnet._signals import signal_handlers
+from contactnet._signals import SignalFlag, signal_handlers
 
 
 def test_handler_receives_the_signal_and_the_previous_handler_comes_back():
@@ -45,3 +45,17 @@ def test_other_threads_install_nothing():
     t.start()
     t.join()
     assert seen == {"installed": False, "handler": before}
+
+
+def test_flag_records_the_signal_and_a_second_one_stops_at_once():
+    before = signal.getsignal(signal.SIGUSR1)
+    with SignalFlag(signal.SIGUSR1, signal.SIGUSR2) as flag:
+        os.kill(os.getpid(), signal.SIGUSR2)
+        os.kill(os.getpid(), signal.SIGUSR1)           # no `second`: recorded as well
+    assert flag.received == signal.SIGUSR1 and signal.getsignal(signal.SIGUSR1) is before
+    with pytest.raises(KeyboardInterrupt):
+        with SignalFlag(signal.SIGUSR1, second=KeyboardInterrupt) as flag:
+            os.kill(os.getpid(), signal.SIGUSR1)
+            assert flag.received == signal.SIGUSR1
+            os.kill(os.getpid(), signal.SIGUSR1)
+    assert signal.getsignal(signal.SIGUSR1) is before

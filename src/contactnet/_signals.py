@@ -3,7 +3,9 @@
 The engine (SIGINT/SIGTERM: checkpoint, then exit), the LAMMPS driver
 (SIGTERM: stop LAMMPS, mark the store interrupted) and the process pool
 (SIGINT ignored while workers start) each hold a handler only while their
-loop runs.  Python lets only the main thread install handlers, and an
+loop runs (:func:`signal_handlers`); the engine and the driver record the
+signal as a flag their loop checks (:class:`SignalFlag`).  Python lets only
+the main thread install handlers, and an
 embedded interpreter may refuse them; both cases leave the process's handlers
 as they are.
 """
@@ -14,7 +16,7 @@ import contextlib
 import signal
 import threading
 
-__all__ = ["signal_handlers"]
+__all__ = ["signal_handlers", "SignalFlag"]
 
 
 @contextlib.contextmanager
@@ -67,3 +69,52 @@ def signal_handlers(handler, *signals):
     finally:
         for sig, previous in old.items():
             signal.signal(sig, signal.SIG_DFL if previous is None else previous)
+
+
+class SignalFlag:
+    """Record a signal as a flag while a block runs, so that a loop can stop cleanly at its next check.
+
+    Parameters
+    ----------
+    *signals : int
+        The signal numbers to catch.
+    second : type of BaseException, optional
+        Raised by the handler when a signal arrives while one is already
+        recorded (stop at once); None: the later signal is recorded too.
+
+    Attributes
+    ----------
+    received : int or None
+        The signal number received, None before any.
+
+    See Also
+    --------
+    signal_handlers : installs the handler for the block (main thread only).
+
+    Examples
+    --------
+    >>> import os, signal
+    >>> with SignalFlag(signal.SIGUSR1) as flag:
+    ...     os.kill(os.getpid(), signal.SIGUSR1)
+    >>> flag.received == signal.SIGUSR1
+    True
+    """
+
+    def __init__(self, *signals, second=None):
+        self.signals = signals
+        self.second = second
+        self.received = None
+        self._block = None
+
+    def _handler(self, signum, frame):
+        if self.received is not None and self.second is not None:
+            raise self.second
+        self.received = signum
+
+    def __enter__(self):
+        self._block = signal_handlers(self._handler, *self.signals)
+        self._block.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        return self._block.__exit__(*exc)

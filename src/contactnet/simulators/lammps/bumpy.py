@@ -39,6 +39,9 @@ from .initial import data_file_text, hexagonal_layer, random_sequential_placemen
 
 __all__ = ["BumpyShear3D", "bumpy_shear3d", "hookean_coefficients"]
 
+#: Spacing of the plane spheres along a row of their hexagonal layer, in d (touching spheres of the flowing size).
+PLANE_SPACING = 1.0
+
 _SERIES = (("kinetic_energy", "v_cn_ke"), ("solid_fraction", "v_cn_nu"), ("com_velocity_x", "v_cn_vx"),
            ("wall_normal_force", "v_cn_fn"), ("wall_tangential_force", "v_cn_ft"), ("gap", "v_cn_gap"),
            ("top_force_x", "f_cn_top[1]"), ("top_force_z", "f_cn_top[3]"),
@@ -241,7 +244,7 @@ class BumpyShear3D(SceneConfig):
     @property
     def lengths(self) -> tuple:
         """``(L_x, L_y)``."""
-        return float(self.plate_nx), self.plate_ny * math.sqrt(3) / 2
+        return self.plate_nx * PLANE_SPACING, self.plate_ny * PLANE_SPACING * math.sqrt(3) / 2
 
     @property
     def passage_time(self) -> float:
@@ -254,7 +257,7 @@ class BumpyShear3D(SceneConfig):
         --------
         frame_phase_gap : how well a run's frames sample that cycle.
         """
-        return math.inf if self.wall_velocity == 0 else 0.5 / self.wall_velocity
+        return math.inf if self.wall_velocity == 0 else 0.5 * PLANE_SPACING / self.wall_velocity
 
     def frame_phase_gap(self, steps: int, start: int = 0) -> float:
         """The largest part of the passage cycle that no frame of a run samples.
@@ -375,8 +378,8 @@ class BumpyShear3D(SceneConfig):
         flow = random_sequential_placement(np.ones(self.n_particles), [0.0, 0.0, 0.5], [lx, ly, gap + 0.5],
                                            [True, True, False], rng)
         z_top = gap + 1.0
-        bottom = hexagonal_layer(self.plate_nx, self.plate_ny, 1.0, 0.0)
-        top = hexagonal_layer(self.plate_nx, self.plate_ny, 1.0, z_top)
+        bottom = hexagonal_layer(self.plate_nx, self.plate_ny, PLANE_SPACING, 0.0)
+        top = hexagonal_layer(self.plate_nx, self.plate_ny, PLANE_SPACING, z_top)
         pos = np.concatenate([flow, bottom, top])
         types = np.concatenate([np.ones(self.n_particles, np.int64), np.full(self.n_wall, 2, np.int64),
                                 np.full(self.n_wall, 3, np.int64)])

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..._signals import signal_handlers
+from ..._signals import SignalFlag
 from ...contacts import DEFAULT_EPS
 from ...errors import ConfigError, ContactnetError, FormatError, SimulationError
 from ...io.lammps import NO_MU_WARNING
@@ -290,29 +290,17 @@ class _Progress:
             self._line()
 
 
-class _Sigterm:
+class _Sigterm(SignalFlag):
     """SIGTERM recorded as a flag while the driver polls LAMMPS (main thread only); :meth:`check` then raises
     ``SystemExit(143)``, so that LAMMPS (in its own session) is stopped and the store marked interrupted
     instead of the driver dying with LAMMPS left running."""
 
     def __init__(self):
-        self.received = None
-        self._installed = None
-
-    def __enter__(self):
-        self._installed = signal_handlers(self._handler, signal.SIGTERM)
-        self._installed.__enter__()
-        return self
-
-    def _handler(self, signum, frame):
-        self.received = signum
+        super().__init__(signal.SIGTERM)
 
     def check(self):
         if self.received is not None:
             raise SystemExit(128 + int(self.received))
-
-    def __exit__(self, *exc):
-        return self._installed.__exit__(*exc)
 
 
 class LammpsSimulation:

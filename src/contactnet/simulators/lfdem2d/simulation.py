@@ -13,7 +13,7 @@ import numpy as np
 
 from contactnet.errors import ConfigError, FormatError, ValidationError
 
-from ..._signals import signal_handlers
+from ..._signals import SignalFlag
 from .checkpoint import checkpoint_path, read_checkpoint, write_checkpoint
 from .config import SimulationConfig
 from .initial import InitialState, initial_state, species_counts
@@ -189,28 +189,15 @@ def _one_blas_thread():
     return threadpool_limits(limits=1, user_api="blas")
 
 
-class _Signals:
+class _Signals(SignalFlag):
     """SIGINT / SIGTERM recorded as a flag while a run is inside its step loop
-    (main thread only), so that the run checkpoints before it exits."""
+    (main thread only), so that the run checkpoints before it exits; a second
+    signal stops at once (KeyboardInterrupt)."""
 
     def __init__(self):
-        self.received = None
-        self._installed = None
-
-    def __enter__(self):
         import signal
 
-        self._installed = signal_handlers(self._handler, signal.SIGINT, signal.SIGTERM)
-        self._installed.__enter__()
-        return self
-
-    def _handler(self, signum, frame):
-        if self.received is not None:        # a second signal: stop at once
-            raise KeyboardInterrupt
-        self.received = signum
-
-    def __exit__(self, *exc):
-        return self._installed.__exit__(*exc)
+        super().__init__(signal.SIGINT, signal.SIGTERM, second=KeyboardInterrupt)
 
     def reraise(self):
         """Exit as the signal would have: KeyboardInterrupt for SIGINT, SystemExit(128 + n) otherwise."""
