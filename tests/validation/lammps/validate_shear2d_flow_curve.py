@@ -21,6 +21,13 @@ per target (``--repeats``) and the rate each run starts from
     nice -n 19 .venv/bin/python tests/validation/lammps/validate_shear2d_flow_curve.py \\
         --outdir /path/to/runs --phi 0.786 --stresses 6e-4 1e-3 2e-3 --repeats 4 --steps 200000
 
+The strain each stress-controlled start flowed before it jammed (the
+metastable region of transient flow), from the stores of finished runs,
+without running anything (``--lifetimes``)::
+
+    .venv/bin/python tests/validation/lammps/validate_shear2d_flow_curve.py \\
+        --lifetimes /path/to/runs --figure figures/shear2d_flow_lifetime.png
+
 Re-running reuses finished points.  Results: ``tests/validation/lammps/README.md``.
 """
 
@@ -55,7 +62,12 @@ def main(argv=None):
                     help="stress control: the rate each run starts from (the scene's default: 1e-3)")
     ap.add_argument("--repeats", type=int, default=1,
                     help="independent starts (seeds 0, 1, ...) per point, averaged per rate or target")
+    ap.add_argument("--lifetimes", type=Path, nargs="+", default=None,
+                    help="only analyse the stress-controlled runs under these directories: the strain "
+                         "each start flowed before it jammed")
     args = ap.parse_args(argv)
+    if args.lifetimes:
+        return lifetimes(args)
     if args.stresses:
         return stress_controlled(args)
     base = LammpsRunSpec("shear2d_inertial", {"n_particles": args.n, "mu": args.mu, "frame_every": 0,
@@ -109,21 +121,26 @@ def fit_granular_model(sigma, rate):
     return a, b, c, GranularFlowCurve(max(a, 1e-300), max(b, 0.0), max(c, 1e-300))
 
 
-def per_target(target, sigma, rate, rate_min=1.5e-7):
-    """Means over the starts of each target stress, over the starts that flowed (rate above the controller's floor).
+def per_target(target, sigma, rate, flowing, rate_min):
+    """Means over the starts of each target stress, over the starts still flowing at the end of their run.
 
-    Returns the sorted targets, the mean stress and mean rate of the flowing
-    starts (the jammed value where none flowed), the number of flowing starts
-    and the standard error of the mean rate (NaN with fewer than two).
+    ``flowing`` marks those starts (:func:`flow_lifetime`); a start that
+    flowed and then jammed is not one of them, although the mean rate of its
+    second half may lie above the controller's floor.  Returns the sorted
+    targets, the mean stress and mean rate of the flowing starts (where none
+    flowed: the mean residual stress of all starts and the floor
+    ``rate_min``), the number of flowing starts and the standard error of
+    the mean rate (NaN with fewer than two).
     """
     out = []
     for t in np.unique(target):
         at = target == t
-        flow = at & (rate > rate_min)
+        flow = at & flowing
         use = flow if flow.any() else at
         n = int(flow.sum())
         sem = float(np.std(rate[use], ddof=1) / np.sqrt(n)) if n >= 2 else float("nan")
-        out.append((t, float(np.mean(sigma[use])), float(np.mean(rate[use])), n, sem))
+        r = float(np.mean(rate[use])) if n else float(rate_min)
+        out.append((t, float(np.mean(sigma[use])), r, n, sem))
     t, s, r, n, e = (np.array(c) for c in zip(*out))
     return t, s, r, n.astype(int), e
 
@@ -137,6 +154,13 @@ def stress_controlled(args):
     table = lammps_sweep(base, {"phi": args.phi, "stress": args.stresses}, args.outdir, repeats=args.repeats,
                          executor=Executor(workers=args.workers), name="stress_controlled")
     cols = table.columns
+    from contactnet.simulators.lammps import Shear2DInertial
+
+    r0 = Shear2DInertial.initial_rate if args.initial_rate is None else args.initial_rate
+    rate_min = Shear2DInertial.rate_min
+    state = {(r["phi"], r["target"], r["seed"]): r["jammed"] for r in stress_runs([args.outdir])
+             if r["initial_rate"] == r0}
+    flowing = np.array([not state[(p, t, s)] for p, t, s in zip(cols["phi"], cols["stress"], cols["seed"])])
     import matplotlib
 
     matplotlib.use("Agg")
@@ -147,17 +171,17 @@ def stress_controlled(args):
     for phi in sorted(set(cols["phi"].tolist())):
         sel = cols["phi"] == phi
         target, sigma, rate, n_flow, rate_sem = per_target(cols["stress"][sel], cols["shear_stress"][sel],
-                                                            cols["rate"][sel])
+                                                            cols["rate"][sel], flowing[sel], rate_min)
         entry = {"target": target.tolist(), "shear_stress": sigma.tolist(), "rate": rate.tolist(),
                  "rate_sem": rate_sem.tolist(), "flowing_starts": n_flow.tolist(),
                  "starts": int(args.repeats), "rate_decreases_with_stress": bool(np.any(np.diff(rate) < 0))}
-        jammed = n_flow == 0                         # every start pinned at the controller's rate_min
+        jammed = n_flow == 0                         # every start ended pinned at the controller's rate_min
         ok = ~jammed
         entry["jammed_targets"] = target[jammed].tolist()
         (points,) = ax.loglog(sigma[ok], rate[ok], "o", label=f"phi = {phi:g}")
         if jammed.any():
             ax.loglog(sigma[jammed], rate[jammed], "v", color=points.get_color(), mfc="none",
-                      label=f"phi = {phi:g}: jammed (rate at rate_min)")
+                      label=f"phi = {phi:g}: jammed by the end (at rate_min)")
         if ok.sum() >= 5:
             a, b, c, model = fit_granular_model(sigma[ok], rate[ok])
             if min(a, b, c) > 0:
@@ -175,6 +199,87 @@ def stress_controlled(args):
     args.figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.figure, dpi=110)
     args.figure.with_suffix(".json").write_text(json.dumps(summary, indent=1))
+    print(json.dumps(summary, indent=1))
+
+
+def flow_lifetime(rate, strain, rate_min):
+    """Where a stress-controlled start jammed: ``(jammed, strain_at_jam)``.
+
+    A start is jammed when its rate sits at the controller's floor
+    (``rate <= rate_min``, within 50 %) in the last row; it jammed at the
+    strain where that final stretch at the floor began.  A start still
+    flowing at the end is censored: ``(False, total strain)``.
+    """
+    floor = np.asarray(rate) <= 1.5 * rate_min
+    strain = np.asarray(strain)
+    if not floor[-1]:
+        return False, float(strain[-1])
+    moving = np.flatnonzero(~floor)
+    first = 0 if len(moving) == 0 else moving[-1] + 1          # the final stretch at the floor
+    return True, float(strain[first])
+
+
+def stress_runs(dirs):
+    """One row per stress-controlled ``shear2d_inertial`` start found under ``dirs`` (``*/done.json``).
+
+    Each row has ``phi``, ``target``, ``seed``, ``initial_rate``, ``jammed``
+    (:func:`flow_lifetime`), ``strain`` (where it jammed, or its total strain
+    when still flowing), ``final_shear_stress`` and ``run`` (``<dir>/<point>``).  The same
+    start found twice (the same phi, target, seed and initial rate) is kept
+    once.
+    """
+    from contactnet.io import SnapshotStore
+    from contactnet.simulators.lammps import Shear2DInertial
+
+    runs = {}
+    for top in dirs:
+        for done in sorted(Path(top).glob("*/done.json")):
+            info = json.loads(done.read_text())
+            par = info["params"]
+            if info.get("scene") != "shear2d_inertial" or "stress" not in par:
+                continue
+            ts = SnapshotStore(done.parent / "store.h5").table("timeseries")
+            jammed, at = flow_lifetime(ts["rate"], ts["strain"], par.get("rate_min", Shear2DInertial.rate_min))
+            r0 = par.get("initial_rate", Shear2DInertial.initial_rate)
+            runs[(par["phi"], par["stress"], par.get("seed", 0), r0)] = {
+                "phi": par["phi"], "target": par["stress"], "seed": par.get("seed", 0), "initial_rate": r0,
+                "jammed": jammed, "strain": at, "final_shear_stress": float(ts["shear_stress"][-1]),
+                "run": f"{Path(top).name}/{done.parent.name}"}
+    return sorted(runs.values(), key=lambda r: (r["phi"], r["initial_rate"], r["target"], r["seed"]))
+
+
+def lifetimes(args):
+    """The strain every stress-controlled start under ``args.lifetimes`` flowed before it jammed (no runs)."""
+    rows = stress_runs(args.lifetimes)
+    if not rows:
+        raise SystemExit(f"no stress-controlled shear2d_inertial runs under {[str(p) for p in args.lifetimes]}")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    summary = {}
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for phi, r0 in sorted({(r["phi"], r["initial_rate"]) for r in rows}):
+        sel = [r for r in rows if r["phi"] == phi and r["initial_rate"] == r0]
+        t = np.array([r["target"] for r in sel])
+        jam = np.array([r["jammed"] for r in sel])
+        g = np.array([r["strain"] for r in sel])
+        (pts,) = ax.loglog(t[jam], g[jam], "o", label=f"phi = {phi:g}, from rate {r0:g}")
+        ax.loglog(t[~jam], g[~jam], "^", mfc="none", color=pts.get_color())
+        summary[f"phi={phi:g},initial_rate={r0:g}"] = {
+            f"{x:g}": {"starts": int((t == x).sum()), "jammed": int(jam[t == x].sum()),
+                       "strain_at_jam": sorted(g[(t == x) & jam].tolist()),
+                       "strain_still_flowing": sorted(g[(t == x) & ~jam].tolist())} for x in np.unique(t)}
+    ax.set_xlabel("target shear stress sigma* (k_n)")
+    ax.set_ylabel("strain flowed")
+    ax.set_title("stress control: strain where each start jammed\n(open triangles: still flowing at the end)",
+                 fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    args.figure.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.figure, dpi=110)
+    args.figure.with_suffix(".json").write_text(json.dumps({"groups": summary, "runs": rows}, indent=1))
     print(json.dumps(summary, indent=1))
 
 
