@@ -460,3 +460,62 @@ def test_placement_kernel_matches_brute_force(dim, periodic):
                               head, nxt)
     assert want is not None and status == 0 and k == n
     assert np.array_equal(pos, want)
+
+
+def _lammps_under(folder):
+    """Process ids of the running processes whose working directory lies under ``folder``."""
+    import os
+
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            cwd = os.readlink(entry / "cwd")
+            state = (entry / "stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z" and cwd.startswith(str(folder)):
+            found.append(int(entry.name))
+    return found
+
+
+def test_sigterm_to_a_parallel_lammps_sweep_stops_every_run_and_starts_no_more(runtime, tmp_path):
+    """``kill`` of the sweep's parent alone: exit 143, both running LAMMPS stopped, stores marked interrupted,
+    and none of the points queued behind them started (before, the workers went on with them, orphaned)."""
+    import os
+    import signal
+
+    outdir = tmp_path / "sw"
+    cmd = [sys.executable, "-m", "contactnet.cli", "--quiet", "sweep", "--engine", "lammps", "--scene",
+           "shear2d_inertial", "--grid", "rate=1e-3,2e-3,3e-3,4e-3,5e-3,6e-3", "--set", "n_particles=100",
+           "--set", "frame_every=0", "--set", "checkpoint_every=0", "--steps", "50000000", "--outdir", str(outdir),
+           "--workers", "2"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 180
+        while len(_lammps_under(outdir)) < 2 and time.monotonic() < deadline:
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.5)
+        assert len(_lammps_under(outdir)) == 2
+        started = sorted(p.name for p in outdir.iterdir() if p.is_dir())
+        assert len(started) == 2, started
+        os.kill(proc.pid, signal.SIGTERM)
+        out, err = proc.communicate(timeout=120)
+        assert proc.returncode == 143, err
+        assert "Traceback" not in err, err
+        deadline = time.monotonic() + 15
+        while _lammps_under(outdir) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert _lammps_under(outdir) == []
+        time.sleep(1.0)
+        assert sorted(p.name for p in outdir.iterdir() if p.is_dir()) == started      # no queued point began
+        for name in started:
+            with SnapshotStore(outdir / name / "store.h5") as st:
+                assert st.metadata["status"] == "interrupted"
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        for pid in _lammps_under(outdir):
+            os.kill(pid, signal.SIGKILL)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import numpy as np
@@ -127,3 +128,69 @@ def test_dask_cluster_on_loopback_equals_serial(three_stores, tmp_path):
         assert sources == serial.sources
         for key, value in serial.columns.items():
             np.testing.assert_array_equal(columns[key], value, err_msg=key)
+
+
+# --- a pool whose parent is terminated ----------------------------------------------------------------------------
+def _alive(pid):
+    """True while process ``pid`` exists and is not a zombie."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return False
+    return state != "Z"
+
+
+@pytest.mark.parametrize("whom", ["parent", "group"])
+def test_sigterm_stops_the_pool_and_no_queued_task_starts(tmp_path, whom):
+    """SIGTERM to a pool's parent (or its whole group): exit 143, running tasks stopped, queued ones never start.
+
+    Before the fix the parent died at once and its workers went on with the
+    tasks already queued to them (a LAMMPS batch ran on, orphaned).
+    """
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    here = Path(__file__).resolve().parent
+    script = (f"import sys; sys.path.insert(0, {str(here)!r})\n"
+              "import contactnet.workflows.parallel as P\n"
+              "from workflow_inputs import sleeping_task\n"
+              "P.TERM_GRACE = 2.0\n"
+              f"list(P.run_tasks(sleeping_task, [({str(tmp_path)!r}, k) for k in range(8)], "
+              "P.Executor(workers=2, max_pending=6)))\n")
+    proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        deadline = time.monotonic() + 120
+        while len(list(tmp_path.glob("*.started"))) < 2 and time.monotonic() < deadline:
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.2)
+        started = sorted(tmp_path.glob("*.started"))
+        assert [p.name for p in started] == ["0.started", "1.started"]
+        pids = [int(p.read_text()) for p in started]
+        t0 = time.monotonic()
+        if whom == "parent":
+            os.kill(proc.pid, signal.SIGTERM)
+        else:
+            os.killpg(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+        took = time.monotonic() - t0
+        assert proc.returncode == 143, err
+        assert "Traceback" not in err, err
+        # the group's tasks stop on their own at once; the parent alone forwards SIGTERM after its grace of 2 s
+        assert took < (10 if whom == "parent" else 5), took
+        deadline = time.monotonic() + 10
+        while any(_alive(pid) for pid in pids) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(_alive(pid) for pid in pids)
+        time.sleep(1.0)                   # a queued task that wrongly started would have written its file by now
+        assert sorted(p.name for p in tmp_path.glob("*.started")) == ["0.started", "1.started"]
+    finally:                              # whatever failed, leave no process of this test behind
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        for marker in tmp_path.glob("*.started"):
+            with contextlib.suppress(OSError, ValueError):
+                os.kill(int(marker.read_text()), signal.SIGKILL)

@@ -37,3 +37,28 @@ def write_store(path, n_frames=4, n=36, seed=0):
             store.append_row("timeseries", {"strain": strain + 0.125, "rate": 9.0, "eta_r": -1.0})
             store.append_row("timeseries", {"strain": strain, "rate": 1.0 - 0.5 * k, "eta_r": 10.0 + k})
     return path
+
+
+def sleeping_task(arg):
+    """A pool task that stops at SIGTERM as the LAMMPS driver does: ``(folder, k)`` -> ``k``.
+
+    Writes ``folder/k.started`` holding its process id, then sleeps up to
+    ``seconds`` (default 120); a SIGTERM meanwhile raises ``SystemExit(143)``.
+    """
+    import os
+    import signal
+    import time
+    from pathlib import Path
+
+    from contactnet._signals import SignalFlag
+
+    folder, k, *rest = arg
+    seconds = rest[0] if rest else 120.0
+    with SignalFlag(signal.SIGTERM) as flag:
+        Path(folder, f"{k}.started").write_text(str(os.getpid()))
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            if flag.received is not None:
+                raise SystemExit(143)
+            time.sleep(0.05)
+    return k

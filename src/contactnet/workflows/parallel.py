@@ -13,6 +13,7 @@ parallel run gives the same table, row for row, as the serial run.
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import os
 import warnings
@@ -21,7 +22,8 @@ from collections import deque
 from .._signals import signal_handlers
 from ..errors import ConfigError, require
 
-__all__ = ["run_tasks", "default_workers", "Executor", "check_scheduler_address", "MAX_WORKERS"]
+__all__ = ["run_tasks", "default_workers", "Executor", "check_scheduler_address", "MAX_WORKERS",
+           "TERM_GRACE"]
 
 #: Largest ``--workers`` accepted at all (more is a typo, not a machine); above the cores it is capped.
 MAX_WORKERS = 4096
@@ -31,6 +33,10 @@ _DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
 
 #: Seconds to wait for a Dask scheduler before giving up with a one-line error.
 CONNECT_TIMEOUT = 10
+
+#: Seconds the pool's running tasks get to stop on their own after the parent is terminated (SIGTERM) before
+#: the parent forwards SIGTERM to their workers, and again before it kills the workers that are still alive.
+TERM_GRACE = 10.0
 
 
 def check_scheduler_address(address) -> str:
@@ -197,11 +203,25 @@ def run_tasks(function, arguments, executor: Executor | None = None, *, on_resul
     Exception
         The first exception raised by a task, re-raised here (remaining
         tasks are cancelled).
+    SystemExit
+        With status 143 when the process running a local pool receives
+        SIGTERM (a batch system's time limit, ``kill``).
 
     See Also
     --------
     Executor : where tasks run
     contactnet.workflows.analyze_inputs : uses it
+
+    Notes
+    -----
+    When a local process pool stops early (a task failed, Ctrl-C, SIGTERM),
+    no task that has not started yet starts, including those already handed
+    to a worker's queue.  Interrupted or terminated, the tasks still running
+    get ``TERM_GRACE`` (this module's constant) seconds to stop on their own (a signal sent to
+    the whole process group reached them too; the engine checkpoints, the
+    LAMMPS driver stops LAMMPS and marks its store interrupted), then their
+    workers get SIGTERM, then, :data:`TERM_GRACE` seconds later, SIGKILL.
+    After a task failed, the others still running finish.
 
     Examples
     --------
@@ -271,7 +291,77 @@ def _sigint_ignored():
     return signal_handlers(signal.SIG_IGN, signal.SIGINT)
 
 
+def _sigterm_raises(received):
+    """SIGTERM raises ``SystemExit(143)`` in this (main) thread for the duration, instead of killing it.
+
+    A pool's parent killed outright leaves its workers running the tasks
+    already queued to them, with nobody left to collect the results.  As an
+    exception, SIGTERM instead reaches :func:`_run_pool`'s clean-up, which
+    cancels what has not started and stops what has
+    (:func:`_stop_workers`).  The signal is also appended to ``received``:
+    it may arrive while the consumer of the results runs, and the pool's
+    generator then only sees GeneratorExit.
+    """
+    import signal
+
+    def handler(signum, frame):
+        received.append(signum)
+        raise SystemExit(128 + signum)
+
+    return signal_handlers(handler, signal.SIGTERM)
+
+
+class _UnlessStopped:
+    """``function(argument)`` in a pool worker, unless the parent has stopped the pool (``stop`` exists): then None.
+
+    A process pool hands a task to a worker's queue before the worker is
+    free, and such a task is no longer cancellable.  Once the parent stops
+    (a task failed, or it was interrupted or terminated), a task already
+    queued must not start: a LAMMPS run would begin just to be stopped, or
+    outlive the pool.
+    """
+
+    def __init__(self, function, stop):
+        self.function = function
+        self.stop = stop
+
+    def __call__(self, argument):
+        if os.path.exists(self.stop):
+            return None
+        return self.function(argument)
+
+
+def _stop_workers(workers, running, grace):
+    """Stop the tasks still ``running`` in the pool processes ``workers`` once their parent is interrupted.
+
+    The tasks first get ``grace`` seconds to stop on their own (a SIGTERM to
+    the whole process group has reached them too: the engine checkpoints,
+    the LAMMPS driver stops LAMMPS and marks its store interrupted).  Workers
+    still busy then get SIGTERM themselves, as if it had been sent to the
+    group, and ``grace`` seconds more before they are killed.
+    """
+    from concurrent.futures import wait
+
+    running = [f for f in running if not f.done()]
+    if running:
+        _, running = wait(running, timeout=grace)
+    workers = [p for p in workers if p.is_alive()]
+    if not running or not workers:
+        return
+    for proc in workers:
+        proc.terminate()
+    for proc in workers:
+        proc.join(grace)
+    for proc in workers:
+        if proc.is_alive():
+            proc.kill()
+            proc.join(1.0)
+
+
 def _run_pool(function, arguments, executor, on_result):
+    import atexit
+    import shutil
+    import tempfile
     from concurrent.futures import FIRST_COMPLETED, wait
 
     own = executor._pool is None
@@ -285,10 +375,18 @@ def _run_pool(function, arguments, executor, on_result):
         arguments = itertools.chain(first, it)
     max_pending = executor.max_pending or 2 * workers
     pool = _new_pool(workers) if own else executor._pool
+    flags = tempfile.mkdtemp(prefix="contactnet-pool-") if own else None
+    task = _UnlessStopped(function, os.path.join(flags, "stop")) if own else function
+    submitted = deque()
+    signalled = []
 
     def submit(arg):
+        while submitted and submitted[0].done():
+            submitted.popleft()
         with _sigint_ignored():         # workers started by this submit inherit SIG_IGN
-            return pool.submit(function, arg)
+            fut = pool.submit(task, arg)
+        submitted.append(fut)
+        return fut
 
     def wait_one(pending, done):
         todo = [f for f in pending if f not in done]
@@ -296,15 +394,26 @@ def _run_pool(function, arguments, executor, on_result):
         return [(f, f.result()) for f in finished]
 
     try:
-        yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
-    except BaseException:
+        with _sigterm_raises(signalled) if own else contextlib.nullcontext():
+            yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
+    except BaseException as exc:
         if own:
+            with contextlib.suppress(OSError):  # no queued task may start from now on
+                open(task.stop, "w").close()
+            processes = list((getattr(pool, "_processes", None) or {}).values())   # shutdown forgets them
             pool.shutdown(wait=False, cancel_futures=True)
+            if signalled or isinstance(exc, (SystemExit, KeyboardInterrupt)):    # stop the running tasks too
+                with contextlib.suppress(BaseException):
+                    _stop_workers(processes, submitted, TERM_GRACE)
+            atexit.register(shutil.rmtree, flags, True)   # after the interpreter has joined the workers
+            flags = None
             own = False
         raise
     finally:
         if own:
             pool.shutdown(wait=True)
+        if flags is not None:
+            shutil.rmtree(flags, ignore_errors=True)
 
 
 def _run_dask(function, arguments, executor, on_result):

@@ -483,18 +483,18 @@ class LammpsSimulation:
             ingest = _Ingest(self.scene, deck, work, st, keep_files, entry or branch)
             log = work / f"log.{launch}.lammps"
             cmd = rt.command(deck.script, mpi=self.mpi, log=log.name, extra=("-screen", "none"))
-            with open(work / f"screen.{launch}.txt", "wb") as screen:
+            # the handler is in place before LAMMPS starts: a SIGTERM meanwhile still stops it (its own session)
+            with open(work / f"screen.{launch}.txt", "wb") as screen, _Sigterm() as term:
                 proc = subprocess.Popen(cmd, cwd=work, env=rt.environment(), stdout=screen,
                                         stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
                 try:
-                    with _Sigterm() as term:
-                        while proc.poll() is None:
-                            _time.sleep(poll_interval)
-                            ingest.poll()
-                            bar.update(ingest.last_step)
-                            if ingest.failed is not None:
-                                _stop(proc)
-                            term.check()
+                    while proc.poll() is None:
+                        term.check()
+                        _time.sleep(poll_interval)
+                        ingest.poll()
+                        bar.update(ingest.last_step)
+                        if ingest.failed is not None:
+                            _stop(proc)
                 except BaseException:
                     _stop(proc)
                     raise
