@@ -519,3 +519,172 @@ def test_sigterm_to_a_parallel_lammps_sweep_stops_every_run_and_starts_no_more(r
             proc.wait()
         for pid in _lammps_under(outdir):
             os.kill(pid, signal.SIGKILL)
+
+
+# --- interruption and bookkeeping of runs and batches (a review of 18 Dec found each of these) --------------------
+def _slow_driver(store):
+    """A driver subprocess running the slow tiny shear into ``store`` (it pauses 0.5 s after every frame)."""
+    code = ("import sys; from contactnet.simulators.lammps import LammpsSimulation; "
+            "sys.path.insert(0, sys.argv[1]); from test_lammps_driver import _Slow, _tiny_shear; "
+            "LammpsSimulation(_Slow(**_tiny_shear().to_dict())).run(400000, sys.argv[2], quiet=True, "
+            "poll_interval=0.05)")
+    return subprocess.Popen([sys.executable, "-c", code, str(Path(__file__).parent), str(store)],
+                            stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for_lammps(driver, work):
+    deadline = time.monotonic() + 120
+    while not (checkpoints(work) and _lammps_under(work)):
+        assert driver.poll() is None and time.monotonic() < deadline, driver.communicate()
+        time.sleep(0.05)
+    return _lammps_under(work)[0]
+
+
+@pytest.mark.parametrize("driver_too", [True, False])
+def test_sigterm_to_lammps_and_then_the_driver_is_an_interruption(runtime, tmp_path, driver_too):
+    """A batch system signals every process of a job; LAMMPS may die before the driver hears of it."""
+    import os
+    import signal
+
+    store = tmp_path / "run.h5"
+    driver = _slow_driver(store)
+    try:
+        lmp = _wait_for_lammps(driver, tmp_path / "run.h5.lammps")
+        os.kill(lmp, signal.SIGTERM)
+        if driver_too:
+            time.sleep(0.2)                                   # the driver's signal comes a moment later
+            driver.send_signal(signal.SIGTERM)
+        _, err = driver.communicate(timeout=60)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+            driver.wait()
+    with SnapshotStore(store) as st:
+        status = st.metadata["status"]
+    if driver_too:
+        assert driver.returncode == 143 and status == "interrupted", err
+    else:                                                     # LAMMPS alone was killed: a failure that says so
+        assert driver.returncode != 0 and status == "failed"
+        assert "LAMMPS was killed by SIGTERM" in err
+
+
+def test_a_second_run_on_a_store_being_written_leaves_the_first_alone(runtime, tmp_path):
+    store = tmp_path / "run.h5"
+    work = tmp_path / "run.h5.lammps"
+    driver = _slow_driver(store)
+    try:
+        _wait_for_lammps(driver, work)
+        with pytest.raises(Exception) as info:
+            LammpsSimulation(_tiny_shear(), runtime=runtime).run(1000, store, overwrite=True, quiet=True)
+        assert "lock" in str(info.value).lower() or "open" in str(info.value).lower(), info.value
+        assert (work / "run.json").is_file() and checkpoints(work)      # the first run's files are all there
+        assert _lammps_under(work)                                       # and its LAMMPS still runs
+    finally:
+        driver.terminate()
+        driver.communicate(timeout=60)
+    assert driver.returncode == 143
+    with SnapshotStore(store) as st:
+        assert st.metadata["status"] == "interrupted" and len(st) >= 1
+
+
+def test_checkpoint_pruning_keeps_what_the_store_holds(tmp_path):
+    """LAMMPS far ahead of the driver: ingesting checkpoint 300 must not delete the restart files of 200 and 300."""
+    from types import SimpleNamespace
+
+    from contactnet.simulators.lammps.driver import _KEEP_RESTARTS, _Ingest
+
+    (tmp_path / "restart").mkdir()
+    lines = []
+    for step in range(100, 1100, 100):
+        (tmp_path / "restart" / f"r{step}.bin").write_text("x")
+        lines.append(f"step={step} file=restart/r{step}.bin")
+    (tmp_path / "checkpoints.txt").write_text("\n".join(lines) + "\n")
+    meta = {}
+    store = SimpleNamespace(set_metadata=meta.update, flush=lambda: None)
+    _Ingest._checkpoint(SimpleNamespace(work=tmp_path, store=store), "step=300 file=restart/r300.bin")
+    left = sorted(int(p.stem[1:]) for p in (tmp_path / "restart").iterdir())
+    assert _KEEP_RESTARTS == 2 and left == [200, 300] + list(range(400, 1100, 100))
+    assert meta["stored_checkpoint_step"] == 300
+
+
+def test_resume_refuses_a_gap_when_the_stored_checkpoint_is_gone(runtime, tmp_path):
+    cfg = _tiny_shear()
+    store = tmp_path / "run.h5"
+    sim = LammpsSimulation(cfg, runtime=runtime)
+    sim.run(3000, store, quiet=True)
+    work = tmp_path / "run.h5.lammps"
+    with SnapshotStore(store) as st:
+        stored = int(st.metadata["stored_checkpoint_step"])
+    for e in checkpoints(work):
+        if int(e["step"]) <= stored:
+            (work / e["file"]).unlink(missing_ok=True)
+    with open(work / "checkpoints.txt", "a") as f:                      # a later one LAMMPS wrote alone
+        (work / "restart" / "late.bin").write_text("x")
+        f.write(f"step={stored + 50000} file=restart/late.bin\n")
+    with pytest.raises(ConfigError, match="gap"):
+        sim.run(3000, store, resume=True, quiet=True)
+
+
+def test_resumable_only_for_an_interrupted_run_of_the_same_configuration(runtime, tmp_path):
+    from contactnet.workflows.lammps_runs import _resumable
+
+    cfg = _tiny_shear()
+    store = tmp_path / "run.h5"
+    LammpsSimulation(cfg, runtime=runtime).run(2000, store, quiet=True)
+    work = tmp_path / "run.h5.lammps"
+    assert not _resumable(store, work, cfg)                            # completed
+    with SnapshotStore(store, "a") as st:
+        st.set_metadata({"status": "interrupted"})
+    assert _resumable(store, work, cfg)
+    assert not _resumable(store, work, cfg.replace(rate=0.02))          # another configuration: start afresh
+    assert not _resumable(tmp_path / "none.h5", work, cfg)
+
+
+def test_done_records_damaged_or_of_another_configuration(tmp_path):
+    from contactnet.workflows.lammps_runs import _done_row, _write_done
+
+    done = tmp_path / "done.json"
+    record = {"scene": "yield_ms2d", "params": {"L": 3, "Sigma": 0.1, "stiffness": 2000.0}, "steps": 1000}
+    assert _done_row(done, record) is None
+    done.write_text("")                                                  # cut by a crash
+    with pytest.warns(UserWarning, match="done.json is damaged"):
+        assert _done_row(done, record) is None
+    done.write_text('{"scene": "yield_ms2d"}')
+    with pytest.warns(UserWarning, match="KeyError"):
+        assert _done_row(done, record) is None
+    _write_done(done, record, {"gamma_ms": 0.1}, "ms")
+    assert _done_row(done, record) == {"gamma_ms": 0.1}
+    other = dict(record, params=dict(record["params"], stiffness=5000.0), steps=2000)
+    with pytest.raises(ConfigError, match=r"stiffness=2000.0 \(now 5000.0\); steps=1000 \(now 2000\)"):
+        _done_row(done, other)
+
+
+def test_yield_ms_batch_refuses_a_packing_compressed_with_other_parameters(runtime, tmp_path):
+    from contactnet.workflows.lammps_runs import yield_ms_batch
+
+    out = tmp_path / "yms"
+    rows, _ = yield_ms_batch([0.05], [3], 1, out, dim=2, steps=100000)
+    assert rows["status_code"].tolist() == [1]
+    assert json.loads((out / "L3" / "seed0" / "initial_ms" / "config.json").read_text())["config"]["stiffness"] \
+        == 2000.0
+    # a new Sigma with another stiffness: the stored packing was not made with it
+    with pytest.raises(ConfigError, match=r"compressed with another configuration: stiffness=2000.0 \(now 5000.0\)"):
+        yield_ms_batch([0.1], [3], 1, out, dim=2, steps=100000, params={"stiffness": 5000.0})
+    # the finished Sigma with another stiffness: its record differs
+    with pytest.raises(ConfigError, match=r"stiffness=None \(now 5000.0\)"):
+        yield_ms_batch([0.05], [3], 1, out, dim=2, steps=100000, params={"stiffness": 5000.0})
+    # a shear-only change shears the same packing
+    rows, _ = yield_ms_batch([0.1], [3], 1, out, dim=2, steps=100000, params={"strain_limit": 1.0})
+    with SnapshotStore(out / "L3" / "seed0" / "Sigma0.1.h5") as st:
+        assert "started_from" in st.metadata
+
+
+def test_done_record_matches_grid_values_within_the_folder_names_digits(tmp_path):
+    from contactnet.workflows.lammps_runs import _done_row, _write_done
+
+    done = tmp_path / "done.json"
+    _write_done(done, {"scene": "yield_ms2d", "params": {"Sigma": 0.031622776601683795}, "steps": 10},
+                {"gamma_ms": 0.2}, "ms")
+    assert _done_row(done, {"scene": "yield_ms2d", "params": {"Sigma": 0.0316228}, "steps": 10}) == {"gamma_ms": 0.2}
+    with pytest.raises(ConfigError, match=r"Sigma=0.03162277660168\d* \(now 0.0317\)"):
+        _done_row(done, {"scene": "yield_ms2d", "params": {"Sigma": 0.0317}, "steps": 10})

@@ -140,9 +140,10 @@ def _alive(pid):
     return state != "Z"
 
 
-@pytest.mark.parametrize("whom", ["parent", "group"])
-def test_sigterm_stops_the_pool_and_no_queued_task_starts(tmp_path, whom):
-    """SIGTERM to a pool's parent (or its whole group): exit 143, running tasks stopped, queued ones never start.
+@pytest.mark.parametrize("whom, shared", [("parent", False), ("group", False), ("parent", True)])
+def test_sigterm_stops_the_pool_and_no_queued_task_starts(tmp_path, whom, shared):
+    """SIGTERM to a pool's parent (or its whole group; a pool of its own or a shared one): exit 143, running tasks
+    stopped, queued ones never start.
 
     Before the fix the parent died at once and its workers went on with the
     tasks already queued to them (a LAMMPS batch ran on, orphaned).
@@ -158,8 +159,9 @@ def test_sigterm_stops_the_pool_and_no_queued_task_starts(tmp_path, whom):
               "import contactnet.workflows.parallel as P\n"
               "from workflow_inputs import sleeping_task\n"
               "P.TERM_GRACE = 2.0\n"
-              f"list(P.run_tasks(sleeping_task, [({str(tmp_path)!r}, k) for k in range(8)], "
-              "P.Executor(workers=2, max_pending=6)))\n")
+              f"tasks = [({str(tmp_path)!r}, k) for k in range(8)]\n"
+              + ("with P.Executor(workers=2, max_pending=6) as ex:\n    list(P.run_tasks(sleeping_task, tasks, ex))\n"
+                 if shared else "list(P.run_tasks(sleeping_task, tasks, P.Executor(workers=2, max_pending=6)))\n"))
     proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
     try:

@@ -31,14 +31,16 @@ import json
 import math
 import os
 import shutil
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, ContactnetError
 from .parallel import Executor, run_tasks
 from .simulate import read_run_tables
+from .sweep import DONE_FILE, same_values
 from .table import rows_to_columns, write_csv, write_table
 
 __all__ = ["LammpsRunSpec", "parse_set", "load_lammps_run", "run_lammps", "write_lammps_deck", "LammpsSweepTask",
@@ -47,7 +49,6 @@ __all__ = ["LammpsRunSpec", "parse_set", "load_lammps_run", "run_lammps", "write
 
 DEFAULT_OUTPUT = "run.h5"
 _RUN_KEYS = ("steps", "output", "mpi")
-DONE_FILE = "done.json"
 
 
 @dataclass(frozen=True)
@@ -348,20 +349,19 @@ def run_lammps_point(task: LammpsSweepTask) -> dict:
     store = Path(task.run.output)
     done = store.parent / DONE_FILE
     record = {"scene": task.run.scene, "params": task.run.params, "steps": task.run.steps}
-    if done.exists():
-        old = json.loads(done.read_text())
-        if all(old.get(k) == json.loads(json.dumps(v)) for k, v in record.items()):
-            return dict(old["row"], skipped=1)
-    resume = store.exists() and (Path(str(store) + ".lammps") / "checkpoints.txt").exists()
+    row = _done_row(done, record)
+    if row is not None:
+        return dict(row, skipped=1)
+    from ..simulators.lammps.driver import workdir_for
+
+    resume = _resumable(store, workdir_for(store), task.run.config())
     result = run_lammps(task.run, resume=resume, overwrite=not resume, quiet=True)
     row = dict(task.values)
     row.update(repeat=task.repeat, seed=task.run.config().seed, status_code=_STATUS_CODES.get(result.status, -1))
     row.update(_flat(result.summary))
     if not task.keep_workdir:
         shutil.rmtree(result.workdir, ignore_errors=True)
-    tmp = done.with_name(done.name + ".tmp")
-    tmp.write_text(json.dumps(dict(record, row=row, status=result.status), default=float, sort_keys=True))
-    os.replace(tmp, done)
+    _write_done(done, record, row, result.status)
     return dict(row, skipped=0)
 
 
@@ -522,35 +522,113 @@ class YieldMSPackingTask:
 
 
 def _done_row(done: Path, record: dict):
-    if done.exists():
+    """The row of a finished run recorded in ``done`` for the same ``record``, else None.
+
+    A ``done.json`` that cannot be read (cut by a crash: empty, not JSON,
+    no row) does not count: the run is made again, with a warning naming the
+    file.  One that records another configuration is a ConfigError naming
+    the keys that differ: a re-run never replaces a finished result made
+    with other parameters.
+    """
+    if not done.exists():
+        return None
+    try:
         old = json.loads(done.read_text())
-        if all(old.get(k) == json.loads(json.dumps(v)) for k, v in record.items()):
-            return old["row"]
-    return None
+        row = old["row"]
+    except (ValueError, KeyError, TypeError) as exc:
+        warnings.warn(f"{done} is damaged ({type(exc).__name__}: {exc}); its run is made again", stacklevel=3)
+        return None
+    now = json.loads(json.dumps(record))
+    if all(same_values(old.get(k), v) for k, v in now.items()):        # grid values as folder names give them
+        return row
+    diff = []
+    for key, value in now.items():
+        before = old.get(key)
+        if key == "params" and isinstance(before, dict) and isinstance(value, dict):
+            diff += [f"{k}={before.get(k)!r} (now {value.get(k)!r})" for k in sorted(set(before) | set(value))
+                     if not same_values(before.get(k), value.get(k))]
+        elif not same_values(before, value):
+            diff.append(f"{key}={before!r} (now {value!r})")
+    raise ConfigError(f"{done} records a run with another configuration: {'; '.join(diff)}; use another output "
+                      f"directory, or remove {done} to run it again")
+
+
+def _write_json(path: Path, data):
+    """Write ``data`` as JSON to ``path`` whole or not at all (a temporary file, flushed to disk, then renamed)."""
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as f:
+        f.write(json.dumps(data, default=float, sort_keys=True))
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
 
 
 def _write_done(done: Path, record: dict, row: dict, status: str):
-    tmp = done.with_name(done.name + ".tmp")
-    tmp.write_text(json.dumps(dict(record, row=row, status=status), default=float, sort_keys=True))
-    os.replace(tmp, done)
+    _write_json(done, dict(record, row=row, status=status))
+
+
+#: The file in ``ROOT/initial_ms/`` that records the configuration the initial MS packing was compressed with.
+INITIAL_CONFIG = "config.json"
+
+
+def _compression_config(name, cfg) -> dict:
+    """What the initial MS packing of a ``yield_ms`` run depends on: its scene and every non-shear field."""
+    return {"scene": name, "config": {k: v for k, v in json.loads(json.dumps(cfg.to_dict())).items()
+                                      if k not in cfg.SHEAR_ONLY_FIELDS}}
+
+
+def _check_initial(initial: Path, name, cfg):
+    """Refuse an initial MS packing compressed with another configuration (naming the keys that differ).
+
+    Packings from before this record existed (no ``config.json``) are taken
+    as they are.
+    """
+    path = initial / INITIAL_CONFIG
+    if not path.exists():
+        return
+    try:
+        before = json.loads(path.read_text())
+    except ValueError as exc:
+        raise ConfigError(f"{path} is damaged ({exc}); remove {initial} to compress the packing again") from None
+    now = _compression_config(name, cfg)
+    if before == now:
+        return
+    if before.get("scene") != name:
+        what = f"scene {before.get('scene')!r} (now {name!r})"
+    else:
+        b, n = before.get("config", {}), now["config"]
+        what = "; ".join(f"{k}={b.get(k)!r} (now {n.get(k)!r})" for k in sorted(set(b) | set(n))
+                         if b.get(k) != n.get(k))
+    raise ConfigError(f"the initial MS packing in {initial} was compressed with another configuration: {what}; "
+                      f"use another output directory, or remove {initial} and its Sigma*.done.json to start afresh")
 
 
 def run_yield_ms_packing(task: YieldMSPackingTask) -> list:
     """Compress one initial packing to MS, then shear it at each ``Sigma`` (one row per ``Sigma``).
 
     The first ``Sigma``'s run compresses; its kept restart file of the
-    initial MS packing (copied to ``ROOT/initial_ms/``) is the start of the
-    runs at the other ``Sigma`` (:meth:`LammpsSimulation.run` with
-    ``start_from``), so every ``Sigma`` shears the same initial packing, as
-    in the seed (200 initial MS packings per ``L``).  Finished runs are
-    skipped on a re-run (``*.done.json`` beside their stores).
+    initial MS packing (copied to ``ROOT/initial_ms/`` with the
+    configuration it was made with) is the start of the runs at the other
+    ``Sigma`` (:meth:`LammpsSimulation.run` with ``start_from``), so every
+    ``Sigma`` shears the same initial packing, as in the seed (200 initial
+    MS packings per ``L``).  Finished runs are skipped on a re-run
+    (``*.done.json`` beside their stores); an interrupted run of the same
+    configuration resumes from its last checkpoint; an initial packing made
+    with other non-shear parameters (:attr:`SHEAR_ONLY_FIELDS` of the scene
+    aside) is refused, naming them.
+
+    Raises
+    ------
+    ConfigError
+        ``ROOT/initial_ms/`` holds a packing compressed with another
+        configuration.
 
     See Also
     --------
     yield_ms_batch : runs the tasks in parallel.
     """
     from ..simulators.lammps import LammpsSimulation, scene
-    from ..simulators.lammps.driver import checkpoints
+    from ..simulators.lammps.driver import checkpoints, workdir_for
 
     name = f"yield_ms{task.dim}d"
     root = Path(task.root)
@@ -565,28 +643,33 @@ def run_yield_ms_packing(task: YieldMSPackingTask) -> list:
         record = {"scene": name, "params": params, "steps": task.steps}
         row = _done_row(done, record)
         if row is not None:
-            rows.append(row)
+            rows.append(dict(row, repeat=task.repeat))
             status0 = status0 or row.get("status_code")
             continue
         cfg = scene(name, **params)
         sim = LammpsSimulation(cfg)
+        _check_initial(initial, name, cfg)
         entry = None
         if (initial / "checkpoints.txt").exists():
             kept = [e for e in checkpoints(initial) if e.get("keep")]
             entry = kept[-1] if kept else None
+        resume = _resumable(store, workdir_for(store), cfg)
         if entry is not None:
-            result = sim.run(task.steps, store, overwrite=True, quiet=True, start_from=(initial, entry))
+            result = (sim.run(task.steps, store, resume=True, quiet=True) if resume else
+                      sim.run(task.steps, store, overwrite=True, quiet=True, start_from=(initial, entry)))
         elif status0 == _STATUS_CODES["no_initial_ms"]:
             row = dict(Sigma=float(sigma), L=task.L, repeat=task.repeat, seed=task.seed, gamma_ms=math.nan,
                        status_code=status0)
             rows.append(row)
             continue
         else:
-            result = sim.run(task.steps, store, overwrite=True, quiet=True)
+            result = (sim.run(task.steps, store, resume=True, quiet=True) if resume else
+                      sim.run(task.steps, store, overwrite=True, quiet=True))
             kept = [e for e in checkpoints(result.workdir) if e.get("keep")]
             if kept:
                 (initial / "restart").mkdir(parents=True, exist_ok=True)
                 shutil.copy2(Path(result.workdir) / kept[-1]["file"], initial / kept[-1]["file"])
+                _write_json(initial / INITIAL_CONFIG, _compression_config(name, cfg))
                 (initial / "checkpoints.txt").write_text(
                     " ".join(f"{key}={value!r}" if isinstance(value, float) else f"{key}={value}"
                              for key, value in kept[-1].items()) + "\n")
@@ -599,6 +682,27 @@ def run_yield_ms_packing(task: YieldMSPackingTask) -> list:
         _write_done(done, record, row, result.status)
         rows.append(row)
     return rows
+
+
+def _resumable(store: Path, work: Path, cfg) -> bool:
+    """True when ``store`` holds an interrupted run of the scene configuration ``cfg`` with a checkpoint to resume.
+
+    A run of another configuration, or one that left no checkpoint, is
+    started afresh by the caller.
+    """
+    from ..io import SnapshotStore
+    from ..simulators.lammps.driver import RUN_FILE, checkpoints
+
+    if not (store.exists() and (work / RUN_FILE).exists() and checkpoints(work)):
+        return False
+    try:
+        with SnapshotStore(store) as st:
+            status = st.metadata.get("status")
+        record = json.loads((work / RUN_FILE).read_text())
+    except (OSError, ValueError, ContactnetError):      # an unreadable store or run file: start afresh
+        return False
+    return (status in ("interrupted", "running") and record.get("scene") == cfg.name
+            and record.get("config") == json.loads(json.dumps(cfg.to_dict())))
 
 
 def yield_ms_batch(Sigmas, sizes, n_packings: int, outdir, *, dim: int = 3, steps: int = 2_000_000, params=None,

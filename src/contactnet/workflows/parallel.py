@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import itertools
 import os
+import time
 import warnings
 from collections import deque
 
@@ -215,13 +216,15 @@ def run_tasks(function, arguments, executor: Executor | None = None, *, on_resul
     Notes
     -----
     When a local process pool stops early (a task failed, Ctrl-C, SIGTERM),
-    no task that has not started yet starts, including those already handed
-    to a worker's queue.  Interrupted or terminated, the tasks still running
-    get ``TERM_GRACE`` (this module's constant) seconds to stop on their own (a signal sent to
-    the whole process group reached them too; the engine checkpoints, the
-    LAMMPS driver stops LAMMPS and marks its store interrupted), then their
-    workers get SIGTERM, then, :data:`TERM_GRACE` seconds later, SIGKILL.
-    After a task failed, the others still running finish.
+    no task of this call that has not started yet starts, including those
+    already handed to a worker's queue; this holds for a shared pool
+    (``with Executor(...)``) too.  Interrupted or terminated, the tasks still
+    running get ``TERM_GRACE`` seconds (a constant of this module) to stop
+    on their own: a signal sent to the whole process group reached them too;
+    the engine checkpoints, the LAMMPS driver stops LAMMPS and marks its
+    store interrupted.  Then their workers get SIGTERM, and SIGKILL
+    ``TERM_GRACE + 15`` seconds later.  After a task failed, the others
+    still running finish.
 
     Examples
     --------
@@ -338,7 +341,8 @@ def _stop_workers(workers, running, grace):
     the whole process group has reached them too: the engine checkpoints,
     the LAMMPS driver stops LAMMPS and marks its store interrupted).  Workers
     still busy then get SIGTERM themselves, as if it had been sent to the
-    group, and ``grace`` seconds more before they are killed.
+    group, and ``grace + 15`` seconds more (longer than the LAMMPS driver
+    waits for LAMMPS) before they are killed.
     """
     from concurrent.futures import wait
 
@@ -350,8 +354,13 @@ def _stop_workers(workers, running, grace):
         return
     for proc in workers:
         proc.terminate()
-    for proc in workers:
-        proc.join(grace)
+    # until the tasks are done or their workers gone (a shared pool's workers outlive their tasks; a pool being
+    # shut down may mark its futures done only later); the LAMMPS driver itself gives LAMMPS 10 s before SIGKILL
+    deadline = time.monotonic() + grace + 15.0
+    while time.monotonic() < deadline:
+        if all(f.done() for f in running) or not any(p.is_alive() for p in workers):
+            return
+        time.sleep(0.05)
     for proc in workers:
         if proc.is_alive():
             proc.kill()
@@ -375,8 +384,8 @@ def _run_pool(function, arguments, executor, on_result):
         arguments = itertools.chain(first, it)
     max_pending = executor.max_pending or 2 * workers
     pool = _new_pool(workers) if own else executor._pool
-    flags = tempfile.mkdtemp(prefix="contactnet-pool-") if own else None
-    task = _UnlessStopped(function, os.path.join(flags, "stop")) if own else function
+    flags = tempfile.mkdtemp(prefix="contactnet-pool-")
+    task = _UnlessStopped(function, os.path.join(flags, "stop"))
     submitted = deque()
     signalled = []
 
@@ -394,20 +403,23 @@ def _run_pool(function, arguments, executor, on_result):
         return [(f, f.result()) for f in finished]
 
     try:
-        with _sigterm_raises(signalled) if own else contextlib.nullcontext():
+        with _sigterm_raises(signalled):
             yield from _bounded(submit, wait_one, arguments, max_pending, on_result)
     except BaseException as exc:
+        with contextlib.suppress(OSError):      # no queued task of this call may start from now on
+            open(task.stop, "w").close()
+        processes = list((getattr(pool, "_processes", None) or {}).values())   # shutdown forgets them
         if own:
-            with contextlib.suppress(OSError):  # no queued task may start from now on
-                open(task.stop, "w").close()
-            processes = list((getattr(pool, "_processes", None) or {}).values())   # shutdown forgets them
             pool.shutdown(wait=False, cancel_futures=True)
-            if signalled or isinstance(exc, (SystemExit, KeyboardInterrupt)):    # stop the running tasks too
-                with contextlib.suppress(BaseException):
-                    _stop_workers(processes, submitted, TERM_GRACE)
-            atexit.register(shutil.rmtree, flags, True)   # after the interpreter has joined the workers
-            flags = None
-            own = False
+        else:                                   # a shared pool (``with Executor(...)``) stays its owner's
+            for fut in submitted:
+                fut.cancel()
+        if signalled or isinstance(exc, (SystemExit, KeyboardInterrupt)):    # stop the running tasks too
+            with contextlib.suppress(BaseException):
+                _stop_workers(processes, submitted, TERM_GRACE)
+        atexit.register(shutil.rmtree, flags, True)       # after the interpreter has joined the workers
+        flags = None
+        own = False
         raise
     finally:
         if own:

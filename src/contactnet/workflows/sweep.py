@@ -94,6 +94,7 @@ def same_values(a, b, rtol: float = VALUE_RTOL) -> bool:
     See Also
     --------
     run_sweep_point : matches finished points with it
+    contactnet.workflows.lammps_runs.run_lammps_point : and the LAMMPS sweeps' and batches' finished runs
 
     Examples
     --------

@@ -52,6 +52,9 @@ __all__ = ["LammpsSimulation", "LammpsRunResult", "workdir_for", "read_key_value
 RUN_FILE = "run.json"
 _KEEP_RESTARTS = 2
 
+#: Seconds the driver waits, when LAMMPS was killed by a signal, for a signal of its own before calling it a failure.
+_SIGNAL_WAIT = 1.0
+
 
 def workdir_for(store) -> Path:
     """The work directory of a store's LAMMPS run: ``<store>.lammps``.
@@ -457,15 +460,19 @@ class LammpsSimulation:
         rt = self.runtime
         deck = self.scene.build_deck(steps, resume=entry or branch, launch=launch)
         if entry is None:
-            if work.exists():
-                shutil.rmtree(work)
-            (work / RESTART_DIR).mkdir(parents=True)
-            if branch is not None:
-                shutil.copy2(source / str(branch["file"]), work / str(branch["file"]))
-            st = SnapshotStore(store, "w")
+            st = SnapshotStore(store, "w")      # the writer's lock first: a run still writing it keeps its files
+            try:
+                if work.exists():
+                    shutil.rmtree(work)
+                (work / RESTART_DIR).mkdir(parents=True)
+                if branch is not None:
+                    shutil.copy2(source / str(branch["file"]), work / str(branch["file"]))
+            except BaseException:
+                st.close()
+                raise
         else:
             st = SnapshotStore(store, "a")
-        status, summary, ingest = "failed", {}, None
+        status, summary, ingest, late = "failed", {}, None, None
         bar = _Progress(deck.plan.final_step, deck.plan.start_step, progress, quiet, self.scene.name)
         try:
             if entry is None:
@@ -495,9 +502,18 @@ class LammpsSimulation:
                         bar.update(ingest.last_step)
                         if ingest.failed is not None:
                             _stop(proc)
+                    if proc.returncode < 0:
+                        # LAMMPS killed by a signal: one sent to every process of the job (a batch system's time
+                        # limit) reaches the driver too, maybe a moment later; then it is an interruption
+                        deadline = _time.monotonic() + _SIGNAL_WAIT
+                        while term.received is None and _time.monotonic() < deadline:
+                            _time.sleep(0.02)
+                    if proc.returncode != 0:
+                        term.check()
                 except BaseException:
                     _stop(proc)
                     raise
+                late = term.received            # arrived as LAMMPS finished: the run completes, then stops
             ingest.poll()
             bar.update(ingest.last_step)
             if proc.returncode != 0 or ingest.failed is not None:
@@ -514,8 +530,11 @@ class LammpsSimulation:
             bar.close()
             n_frames = len(st) if not st.closed else 0
             st.close()
-        return LammpsRunResult(status, ingest.last_step, n_frames, _time.monotonic() - t0, str(store), str(work),
-                               launch, summary)
+        result = LammpsRunResult(status, ingest.last_step, n_frames, _time.monotonic() - t0, str(store), str(work),
+                                 launch, summary)
+        if late is not None:        # the run is complete and stored; a sweep or batch must still stop here
+            raise SystemExit(128 + int(late))
+        return result
 
     # ------------------------------------------------------------------
     def _resume_point(self, work: Path, store: Path, steps):
@@ -542,7 +561,12 @@ class LammpsSimulation:
         with SnapshotStore(store) as st:
             stored = st.metadata.get(STORED_CHECKPOINT)
         if stored is not None:                  # later checkpoints have outputs the store never received
-            entries = [e for e in entries if int(e["step"]) <= int(stored)] or entries[:1]
+            held = [e for e in entries if int(e["step"]) <= int(stored) and (work / str(e.get("file"))).is_file()]
+            if not held:
+                raise ConfigError(f"{store} holds the run up to its checkpoint at step {int(stored)}, whose restart "
+                                  f"file is gone from {work}; a resume from a later one would leave a gap in the "
+                                  "store; use overwrite to start afresh")
+            entries = held
         return entries[-1], int(record.get("launch", 0)) + 1
 
 
@@ -606,7 +630,15 @@ def _failure_message(work: Path, log: Path, code, failed) -> str:
                 break
         if error is not None:
             break
-    what = error or f"LAMMPS exited with status {code} without an ERROR line"
+    if error is None and code is not None and code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        what = (f"LAMMPS was killed by {name} (not sent to this driver: an out-of-memory kill, or a kill of "
+                f"LAMMPS alone)")
+    else:
+        what = error or f"LAMMPS exited with status {code} without an ERROR line"
     return f"LAMMPS failed: {what}{last}; deck and log in {work} ({log.name})"
 
 
@@ -739,7 +771,11 @@ class _Ingest:
         if "file" not in entry:
             return
         entries = [read_key_values(x) for x in _lines(self.work / CHECKPOINTS)]
-        files = [e["file"] for e in entries if e.get("file") and not e.get("keep")]
+        # only checkpoints up to this one, whose outputs the store holds: LAMMPS may be far ahead of the driver,
+        # and the newest of these is where a resume restarts from
+        upto = int(entry["step"]) if "step" in entry else None
+        files = [e["file"] for e in entries if e.get("file") and not e.get("keep")
+                 and (upto is None or int(e.get("step", upto + 1)) <= upto)]
         for old in files[:-_KEEP_RESTARTS]:
             (self.work / old).unlink(missing_ok=True)
         if "step" in entry:

@@ -76,6 +76,10 @@ class _YieldMS(SceneConfig):
 
     DIM = 3
     EVENT_CODES = {"finished": 0, "compressed": 1, "ms": 2, "strain_limit": 3, "step_limit": 4, "no_initial_ms": 5}
+    #: Fields that act only after the compression (the shear and its outputs): runs that differ only in these
+    #: can start from the same initial MS packing (``yield_ms_batch`` checks the others).
+    SHEAR_ONLY_FIELDS = ("Sigma", "strain_limit", "frame_every", "timeseries_every", "sample_every",
+                         "checkpoint_every")
 
     L: int = 5
     Sigma: float = 0.1
