@@ -35,8 +35,8 @@ _DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
 #: Seconds to wait for a Dask scheduler before giving up with a one-line error.
 CONNECT_TIMEOUT = 10
 
-#: Seconds the pool's running tasks get to stop on their own after the parent is terminated (SIGTERM) before
-#: the parent forwards SIGTERM to their workers, and again before it kills the workers that are still alive.
+#: Seconds the pool's running tasks get to stop on their own once the parent is interrupted or terminated,
+#: before the parent sends SIGTERM to their workers (and SIGKILL ``TERM_GRACE + 15`` seconds after that).
 TERM_GRACE = 10.0
 
 
