@@ -238,7 +238,8 @@ def stress_runs(dirs):
             par = info["params"]
             if info.get("scene") != "shear2d_inertial" or "stress" not in par:
                 continue
-            ts = SnapshotStore(done.parent / "store.h5").table("timeseries")
+            with SnapshotStore(done.parent / "store.h5") as st:
+                ts = st.table("timeseries")
             jammed, at = flow_lifetime(ts["rate"], ts["strain"], par.get("rate_min", Shear2DInertial.rate_min))
             r0 = par.get("initial_rate", Shear2DInertial.initial_rate)
             runs[(par["phi"], par["stress"], par.get("seed", 0), r0)] = {
