@@ -40,7 +40,8 @@ import numpy as np
 from ..errors import ConfigError, ContactnetError
 from .parallel import Executor, run_tasks
 from .simulate import read_run_tables
-from .sweep import DONE_FILE, same_values
+from .._compare import VALUE_RTOL, differences, same_values
+from .sweep import DONE_FILE
 from .table import rows_to_columns, write_csv, write_table
 
 __all__ = ["LammpsRunSpec", "parse_set", "load_lammps_run", "run_lammps", "write_lammps_deck", "LammpsSweepTask",
@@ -539,16 +540,9 @@ def _done_row(done: Path, record: dict):
         warnings.warn(f"{done} is damaged ({type(exc).__name__}: {exc}); its run is made again", stacklevel=3)
         return None
     now = json.loads(json.dumps(record))
-    if all(same_values(old.get(k), v) for k, v in now.items()):        # grid values as folder names give them
+    if all(same_values(old.get(k), v, VALUE_RTOL) for k, v in now.items()):   # to the folder names' digits
         return row
-    diff = []
-    for key, value in now.items():
-        before = old.get(key)
-        if key == "params" and isinstance(before, dict) and isinstance(value, dict):
-            diff += [f"{k}={before.get(k)!r} (now {value.get(k)!r})" for k in sorted(set(before) | set(value))
-                     if not same_values(before.get(k), value.get(k))]
-        elif not same_values(before, value):
-            diff.append(f"{key}={before!r} (now {value!r})")
+    diff = differences({k: old.get(k) for k in now}, now, VALUE_RTOL)
     raise ConfigError(f"{done} records a run with another configuration: {'; '.join(diff)}; use another output "
                       f"directory, or remove {done} to run it again")
 
@@ -593,12 +587,7 @@ def _check_initial(initial: Path, name, cfg):
     now = _compression_config(name, cfg)
     if before == now:
         return
-    if before.get("scene") != name:
-        what = f"scene {before.get('scene')!r} (now {name!r})"
-    else:
-        b, n = before.get("config", {}), now["config"]
-        what = "; ".join(f"{k}={b.get(k)!r} (now {n.get(k)!r})" for k in sorted(set(b) | set(n))
-                         if b.get(k) != n.get(k))
+    what = "; ".join(differences(before, now))
     raise ConfigError(f"the initial MS packing in {initial} was compressed with another configuration: {what}; "
                       f"use another output directory, or remove {initial} and its Sigma*.done.json to start afresh")
 

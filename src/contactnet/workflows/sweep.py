@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._compare import VALUE_RTOL, same_values
 from .._results import result_dataclass
 from ..errors import ConfigError
 from .analyze import COLUMN_ORDER, AnalysisOptions, summarize
@@ -52,9 +53,6 @@ __all__ = ["SweepTask", "SweepResult", "sweep_tasks", "run_sweep_point", "run_sw
 FLOW_CURVE_GROUP = "flow_curve"
 DONE_FILE = "done.json"
 
-#: Relative tolerance within which a grid value matches a finished (or
-#: interrupted) point: the 6 significant digits of the folder names.
-VALUE_RTOL = 1e-5
 
 #: Units and meaning of the flow-curve columns (HDF5 attributes of ``flow_curve/``).
 FLOW_CURVE_DOCS = {
@@ -86,31 +84,6 @@ FLOW_CURVE_DOCS = {
     "anisotropy_mean": ("1", "mean fabric anisotropy A"),
     "n_frames": ("count", "frames after the transient that were analysed"),
 }
-
-
-def same_values(a, b, rtol: float = VALUE_RTOL) -> bool:
-    """Whether two configurations (dicts, lists, numbers, strings) agree, numbers within ``rtol``.
-
-    See Also
-    --------
-    run_sweep_point : matches finished points with it
-    contactnet.workflows.lammps_runs.run_lammps_point : and the LAMMPS sweeps' and batches' finished runs
-
-    Examples
-    --------
-    >>> same_values({"stress": 3.1622776601683795, "n": 100}, {"stress": 3.16228, "n": 100})
-    True
-    >>> same_values({"stress": 3.2}, {"stress": 3.16228})
-    False
-    """
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(same_values(a[k], b[k], rtol) for k in a)
-    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
-        return len(a) == len(b) and all(same_values(x, y, rtol) for x, y in zip(a, b))
-    numbers = (int, float, np.integer, np.floating)
-    if isinstance(a, numbers) and isinstance(b, numbers) and not isinstance(a, bool) and not isinstance(b, bool):
-        return bool(a == b or abs(float(a) - float(b)) <= rtol * max(abs(float(a)), abs(float(b))))
-    return a == b
 
 
 def point_name(phi: float, stress: float) -> str:

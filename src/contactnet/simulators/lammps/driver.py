@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..._compare import differences
 from ..._signals import SignalFlag
 from ...contacts import DEFAULT_EPS
 from ...errors import ConfigError, ContactnetError, FormatError, SimulationError
@@ -545,11 +546,8 @@ class LammpsSimulation:
         record = json.loads(run_file.read_text())
         now = _jsonable(self.scene.to_dict())
         if record.get("scene") != self.scene.name or record.get("config") != now:
-            before = record.get("config") or {}
-            diff = [f"{k}={before.get(k)!r} (now {now.get(k)!r})" for k in sorted(set(before) | set(now))
-                    if before.get(k) != now.get(k)]
             what = (f"scene {record.get('scene')!r}" if record.get("scene") != self.scene.name
-                    else "; ".join(diff))
+                    else "; ".join(differences(record.get("config") or {}, now)))
             raise ConfigError(f"the run of {store} was made with another configuration: {what}; resume it with the "
                               f"same scene parameters (--set KEY=VALUE) or use overwrite")
         entries = checkpoints(work)
