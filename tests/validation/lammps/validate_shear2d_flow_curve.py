@@ -219,12 +219,52 @@ def flow_lifetime(rate, strain, rate_min):
     return True, float(strain[first])
 
 
+def transient_mean(rate, shear_stress, rate_min):
+    """Means of the rate and of the shear stress over a stress-controlled start's flow before it jammed.
+
+    The seed's recipe for the S-shape under stress control: at each target
+    stress, average the rate over the transient flow (Grob, Heussinger and
+    Zippelius, Phys. Rev. E 89, 050201(R) (2014), stress-controlled
+    simulations of the unstable region).  The rows are of equal duration,
+    so the mean of the per-row rate over the rows before the final stretch
+    at the controller's floor (:func:`flow_lifetime`) is the strain flowed
+    over the time it took; a start still flowing at the end is averaged
+    over its whole run, and one pinned at the floor from its first row
+    gives its first row.
+    """
+    rate, shear_stress = np.asarray(rate), np.asarray(shear_stress)
+    floor = rate <= 1.5 * rate_min
+    moving = np.flatnonzero(~floor)
+    end = len(floor) if not floor[-1] else (0 if len(moving) == 0 else moving[-1] + 1)
+    end = max(end, 1)
+    return float(np.mean(rate[:end])), float(np.mean(shear_stress[:end]))
+
+
+#: A start's transient flow counts as the material's (not the controller's) when it lasts this many descent strains.
+DESCENT_FACTOR = 10.0
+
+
+def descent_strain(initial_rate, control_every, timestep):
+    """The strain a start flows while the controller lowers its rate at the fastest (halving per interval).
+
+    From ``initial_rate`` down to the floor the controller's rate at most
+    halves per control interval of ``control_every * timestep``, so a start
+    that jams at once still flows ``2 initial_rate control_every timestep``
+    (0.05 for the defaults 1e-3, 500, 0.05).  Its transient average is the
+    controller's descent, not the material's flow.
+    """
+    return 2.0 * initial_rate * control_every * timestep
+
+
 def stress_runs(dirs):
     """One row per stress-controlled ``shear2d_inertial`` start found under ``dirs`` (``*/done.json``).
 
     Each row has ``phi``, ``target``, ``seed``, ``initial_rate``, ``jammed``
     (:func:`flow_lifetime`), ``strain`` (where it jammed, or its total strain
-    when still flowing), ``final_shear_stress`` and ``run`` (``<dir>/<point>``).  The same
+    when still flowing), ``transient_rate`` and ``transient_shear_stress``
+    (:func:`transient_mean`), ``beyond_descent`` (it flowed more than
+    ``DESCENT_FACTOR`` times the controller's :func:`descent_strain`),
+    ``final_shear_stress`` and ``run`` (``<dir>/<point>``).  The same
     start found twice (the same phi, target, seed and initial rate) is kept
     once.
     """
@@ -240,11 +280,17 @@ def stress_runs(dirs):
                 continue
             with SnapshotStore(done.parent / "store.h5") as st:
                 ts = st.table("timeseries")
-            jammed, at = flow_lifetime(ts["rate"], ts["strain"], par.get("rate_min", Shear2DInertial.rate_min))
+            rate_min = par.get("rate_min", Shear2DInertial.rate_min)
+            jammed, at = flow_lifetime(ts["rate"], ts["strain"], rate_min)
+            mean_rate, mean_stress = transient_mean(ts["rate"], ts["shear_stress"], rate_min)
             r0 = par.get("initial_rate", Shear2DInertial.initial_rate)
+            descent = descent_strain(r0, par.get("control_every", Shear2DInertial.control_every),
+                                     par.get("timestep", Shear2DInertial.timestep))
             runs[(par["phi"], par["stress"], par.get("seed", 0), r0)] = {
                 "phi": par["phi"], "target": par["stress"], "seed": par.get("seed", 0), "initial_rate": r0,
-                "jammed": jammed, "strain": at, "final_shear_stress": float(ts["shear_stress"][-1]),
+                "jammed": jammed, "strain": at, "transient_rate": mean_rate, "transient_shear_stress": mean_stress,
+                "beyond_descent": bool(at > DESCENT_FACTOR * descent),
+                "final_shear_stress": float(ts["shear_stress"][-1]),
                 "run": f"{Path(top).name}/{done.parent.name}"}
     return sorted(runs.values(), key=lambda r: (r["phi"], r["initial_rate"], r["target"], r["seed"]))
 
@@ -260,23 +306,50 @@ def lifetimes(args):
     import matplotlib.pyplot as plt
 
     summary = {}
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10.5, 4))
     for phi, r0 in sorted({(r["phi"], r["initial_rate"]) for r in rows}):
         sel = [r for r in rows if r["phi"] == phi and r["initial_rate"] == r0]
         t = np.array([r["target"] for r in sel])
         jam = np.array([r["jammed"] for r in sel])
         g = np.array([r["strain"] for r in sel])
+        rt = np.array([r["transient_rate"] for r in sel])
+        real = np.array([r["beyond_descent"] for r in sel])
         (pts,) = ax.loglog(t[jam], g[jam], "o", label=f"phi = {phi:g}, from rate {r0:g}")
         ax.loglog(t[~jam], g[~jam], "^", mfc="none", color=pts.get_color())
-        summary[f"phi={phi:g},initial_rate={r0:g}"] = {
-            f"{x:g}": {"starts": int((t == x).sum()), "jammed": int(jam[t == x].sum()),
-                       "strain_at_jam": sorted(g[(t == x) & jam].tolist()),
-                       "strain_still_flowing": sorted(g[(t == x) & ~jam].tolist())} for x in np.unique(t)}
+        group = {}
+        for x in np.unique(t):
+            at = t == x
+            use = at & real
+            n = int(use.sum())
+            group[f"{x:g}"] = {
+                "starts": int(at.sum()), "jammed": int(jam[at].sum()),
+                "strain_at_jam": sorted(g[at & jam].tolist()), "strain_still_flowing": sorted(g[at & ~jam].tolist()),
+                "transient_starts": n,
+                "transient_rate_mean": float(rt[use].mean()) if n else float("nan"),
+                "transient_rate_sem": float(rt[use].std(ddof=1) / np.sqrt(n)) if n >= 2 else float("nan")}
+        targets = np.array([x for x in np.unique(t) if group[f"{x:g}"]["transient_starts"]])
+        mean = np.array([group[f"{x:g}"]["transient_rate_mean"] for x in targets])
+        sem = np.array([group[f"{x:g}"]["transient_rate_sem"] for x in targets])
+        # a decrease of the transient-averaged rate between neighbouring targets, beyond twice its combined error
+        drop = -np.diff(mean) / np.hypot(sem[1:], sem[:-1])
+        summary[f"phi={phi:g},initial_rate={r0:g}"] = dict(group, transient_rate_decreases=bool(
+            np.any(np.nan_to_num(drop, nan=0.0) > 2.0)), transient_rate_max_drop_in_sem=float(np.nanmax(drop))
+            if np.isfinite(drop).any() else float("nan"))
+        if len(targets):
+            ax2.errorbar(targets, mean, yerr=np.nan_to_num(sem), fmt="-", color=pts.get_color(), lw=0.8, capsize=2)
+        ax2.loglog(t[jam & real], rt[jam & real], "o", color=pts.get_color(), ms=4)
+        ax2.loglog(t[~jam], rt[~jam], "^", mfc="none", color=pts.get_color(), ms=4)
+        ax2.loglog(t[~real], rt[~real], "x", color=pts.get_color(), ms=4, alpha=0.5)
     ax.set_xlabel("target shear stress sigma* (k_n)")
     ax.set_ylabel("strain flowed")
-    ax.set_title("stress control: strain where each start jammed\n(open triangles: still flowing at the end)",
-                 fontsize=9)
+    ax.set_title("strain where each start jammed\n(open triangles: still flowing at the end)", fontsize=9)
     ax.legend(fontsize=7)
+    ax2.set_xlabel("target shear stress sigma* (k_n)")
+    ax2.set_ylabel("rate averaged over the flow before jamming")
+    ax2.set_title("the seed's S-shape recipe: rate averaged over the transient flow\n"
+                  f"(x: jammed within {DESCENT_FACTOR:g} controller descents, left out of the mean +- s.e.)",
+                  fontsize=9)
+    fig.suptitle("shear2d_inertial under stress control", fontsize=10)
     fig.tight_layout()
     args.figure.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(args.figure, dpi=110)
