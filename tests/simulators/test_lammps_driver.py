@@ -688,3 +688,19 @@ def test_done_record_matches_grid_values_within_the_folder_names_digits(tmp_path
     assert _done_row(done, {"scene": "yield_ms2d", "params": {"Sigma": 0.0316228}, "steps": 10}) == {"gamma_ms": 0.2}
     with pytest.raises(ConfigError, match=r"Sigma=0.03162277660168\d* \(now 0.0317\)"):
         _done_row(done, {"scene": "yield_ms2d", "params": {"Sigma": 0.0317}, "steps": 10})
+
+
+def test_a_packing_starts_no_further_sigma_once_its_batch_stopped(tmp_path, monkeypatch):
+    """run_yield_ms_packing returns the rows it has when its pool stopped early (stop_requested) before the next Sigma."""
+    from contactnet.workflows import lammps_runs
+    from contactnet.workflows.lammps_runs import YieldMSPackingTask, _write_done, run_yield_ms_packing
+
+    task = YieldMSPackingTask(L=3, repeat=0, seed=0, sigmas=(0.05, 0.1), dim=2, params={}, steps=1000,
+                              root=str(tmp_path))
+    params = {"L": 3, "Sigma": 0.05, "seed": 0}
+    _write_done(tmp_path / "Sigma0.05.done.json", {"scene": "yield_ms2d", "params": params, "steps": 1000},
+                {"Sigma": 0.05, "gamma_ms": 0.02, "status_code": 1}, "ms")
+    monkeypatch.setattr(lammps_runs, "stop_requested", lambda: True)
+    rows = run_yield_ms_packing(task)
+    assert [r["Sigma"] for r in rows] == [0.05] and rows[0]["repeat"] == 0
+    assert not (tmp_path / "Sigma0.1.h5").exists()

@@ -196,3 +196,23 @@ def test_sigterm_stops_the_pool_and_no_queued_task_starts(tmp_path, whom, shared
         for marker in tmp_path.glob("*.started"):
             with contextlib.suppress(OSError, ValueError):
                 os.kill(int(marker.read_text()), signal.SIGKILL)
+
+
+def test_a_running_task_learns_that_its_pool_stopped(tmp_path):
+    """After one task fails, a long task running beside it sees stop_requested() and ends early (not 600 steps)."""
+    import time
+
+    from workflow_inputs import stepping_task
+
+    from contactnet.workflows.parallel import stop_requested
+
+    assert stop_requested() is False                       # outside a pool
+    tasks = [(str(tmp_path), 0, False), (str(tmp_path), 1, True)]
+    with pytest.raises(ValueError, match="task 1 failed"):
+        list(run_tasks(stepping_task, tasks, Executor(workers=2)))
+    done = tmp_path / "stepping.done"
+    deadline = time.monotonic() + 20                       # 600 steps would take 30 s
+    while not done.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert done.exists(), "the running task did not stop when its pool stopped"
+    assert int(done.read_text()) < 300

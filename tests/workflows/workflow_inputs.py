@@ -62,3 +62,32 @@ def sleeping_task(arg):
                 raise SystemExit(143)
             time.sleep(0.05)
     return k
+
+
+def stepping_task(arg):
+    """A pool task of many short steps that checks ``stop_requested`` between them: ``(folder, k, fail)``.
+
+    With ``fail`` it waits until its sibling has written ``folder/stepping``,
+    then raises ValueError; otherwise it takes up to 600 steps of 0.05 s,
+    writes the number taken to ``folder/stepping`` after each, and stops
+    early once its pool has stopped.
+    """
+    import time
+    from pathlib import Path
+
+    from contactnet.workflows.parallel import stop_requested
+
+    folder, k, fail = arg
+    out = Path(folder, "stepping")
+    if fail:
+        deadline = time.monotonic() + 60
+        while not out.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        raise ValueError(f"task {k} failed")
+    for step in range(1, 601):
+        if stop_requested():
+            break
+        time.sleep(0.05)
+        out.write_text(str(step))
+    Path(folder, "stepping.done").write_text(str(step))
+    return k

@@ -17,7 +17,7 @@ from .analyze import (ANALYSES, COLUMN_DOCS, AnalysisOptions, analyze_snapshot, 
                       prepare_snapshot, summarize)
 from .batch import (AnalysisResult, AnalysisTask, analysis_inputs, analyze_inputs, analyze_task, plan_tasks,
                     write_analysis)
-from .parallel import Executor, default_workers, run_tasks
+from .parallel import Executor, default_workers, run_tasks, stop_requested
 from .sources import FrameSelection, InputSpec, detect_kind, expand_inputs, iter_frames, parse_frames
 from .table import (SUMMARY_GROUP, TABLE_GROUP, read_summary, read_table, rows_to_columns, write_csv, write_parquet,
                     write_summary, write_table)
@@ -26,7 +26,7 @@ __all__ = [
     "ANALYSES", "COLUMN_DOCS", "AnalysisOptions", "analyze_snapshot", "analyze_snapshots", "prepare_snapshot",
     "summarize", "format_summary", "AnalysisResult", "AnalysisTask", "analyze_inputs", "analyze_task", "plan_tasks",
     "write_analysis", "analysis_inputs",
-    "Executor", "default_workers", "run_tasks", "FrameSelection", "InputSpec", "detect_kind", "expand_inputs",
+    "Executor", "default_workers", "run_tasks", "stop_requested", "FrameSelection", "InputSpec", "detect_kind", "expand_inputs",
     "iter_frames", "parse_frames", "TABLE_GROUP", "SUMMARY_GROUP", "read_table", "write_table", "rows_to_columns",
     "write_csv", "write_parquet", "write_summary", "read_summary",
 ]

@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, ContactnetError
-from .parallel import Executor, run_tasks
+from .parallel import Executor, run_tasks, stop_requested
 from .simulate import read_run_tables
 from .._compare import VALUE_RTOL, differences, same_values
 from .sweep import DONE_FILE
@@ -604,7 +604,9 @@ def run_yield_ms_packing(task: YieldMSPackingTask) -> list:
     (``*.done.json`` beside their stores); an interrupted run of the same
     configuration resumes from its last checkpoint; an initial packing made
     with other non-shear parameters (:attr:`SHEAR_ONLY_FIELDS` of the scene
-    aside) is refused, naming them.
+    aside) is refused, naming them.  Run in a pool that has stopped early
+    (:func:`~contactnet.workflows.parallel.stop_requested`), it starts no
+    further ``Sigma`` and returns the rows it has.
 
     Raises
     ------
@@ -615,6 +617,7 @@ def run_yield_ms_packing(task: YieldMSPackingTask) -> list:
     See Also
     --------
     yield_ms_batch : runs the tasks in parallel.
+    contactnet.workflows.parallel.stop_requested : what it checks between its ``Sigma`` runs.
     """
     from ..simulators.lammps import LammpsSimulation, scene
     from ..simulators.lammps.driver import checkpoints, workdir_for
@@ -626,6 +629,8 @@ def run_yield_ms_packing(task: YieldMSPackingTask) -> list:
     rows = []
     status0 = None
     for k, sigma in enumerate(task.sigmas):
+        if k and stop_requested():      # the batch stopped early (a failure elsewhere): its result is not wanted
+            break
         params = dict(task.params, L=task.L, Sigma=float(sigma), seed=task.seed)
         store = root / f"Sigma{sigma:g}.h5"
         done = root / f"Sigma{sigma:g}.done.json"

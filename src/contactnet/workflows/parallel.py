@@ -23,7 +23,7 @@ from collections import deque
 from .._signals import signal_handlers
 from ..errors import ConfigError, require
 
-__all__ = ["run_tasks", "default_workers", "Executor", "check_scheduler_address", "MAX_WORKERS",
+__all__ = ["run_tasks", "default_workers", "Executor", "check_scheduler_address", "stop_requested", "MAX_WORKERS",
            "TERM_GRACE"]
 
 #: Largest ``--workers`` accepted at all (more is a typo, not a machine); above the cores it is capped.
@@ -211,6 +211,7 @@ def run_tasks(function, arguments, executor: Executor | None = None, *, on_resul
     See Also
     --------
     Executor : where tasks run
+    stop_requested : tells a running task that the pool has stopped early
     contactnet.workflows.analyze_inputs : uses it
 
     Notes
@@ -224,7 +225,8 @@ def run_tasks(function, arguments, executor: Executor | None = None, *, on_resul
     the engine checkpoints, the LAMMPS driver stops LAMMPS and marks its
     store interrupted.  Then their workers get SIGTERM, and SIGKILL
     ``TERM_GRACE + 15`` seconds later.  After a task failed, the others
-    still running finish.
+    still running finish; a task of several long steps can call
+    :func:`stop_requested` between them and end early.
 
     Examples
     --------
@@ -314,6 +316,40 @@ def _sigterm_raises(received):
     return signal_handlers(handler, signal.SIGTERM)
 
 
+#: The stop file of the pool whose task this process is running (set by :class:`_UnlessStopped` in a worker).
+_STOP_FILE = None
+
+
+def stop_requested() -> bool:
+    """True when the local process pool running this task has stopped early, so the task should stop too.
+
+    A task of :func:`run_tasks` that runs several long steps in a row (a
+    packing sheared at several ``Sigma``, one LAMMPS run each) checks this
+    between its steps.  Once the pool's parent stops early (another task
+    failed, or the parent was interrupted or terminated), the rest of the
+    task's work would only be waited for and thrown away.  What the task
+    has finished is kept by the task itself (its ``done.json`` records).
+
+    Returns
+    -------
+    bool
+        False outside a pool worker, in a Dask worker (Dask cancels its own
+        tasks), and while the pool runs on.
+
+    See Also
+    --------
+    contactnet.workflows.run_tasks : runs the tasks; its pool sets what this reads.
+    contactnet.workflows.lammps_runs.run_yield_ms_packing : checks it between its ``Sigma`` runs.
+
+    Examples
+    --------
+    >>> from contactnet.workflows.parallel import stop_requested
+    >>> stop_requested()                # not in a pool
+    False
+    """
+    return _STOP_FILE is not None and os.path.exists(_STOP_FILE)
+
+
 class _UnlessStopped:
     """``function(argument)`` in a pool worker, unless the parent has stopped the pool (``stop`` exists): then None.
 
@@ -321,7 +357,8 @@ class _UnlessStopped:
     free, and such a task is no longer cancellable.  Once the parent stops
     (a task failed, or it was interrupted or terminated), a task already
     queued must not start: a LAMMPS run would begin just to be stopped, or
-    outlive the pool.
+    outlive the pool.  While ``function`` runs, :func:`stop_requested`
+    tells it whether the stop file has appeared.
     """
 
     def __init__(self, function, stop):
@@ -329,9 +366,14 @@ class _UnlessStopped:
         self.stop = stop
 
     def __call__(self, argument):
+        global _STOP_FILE
         if os.path.exists(self.stop):
             return None
-        return self.function(argument)
+        _STOP_FILE = self.stop              # for stop_requested() in the task
+        try:
+            return self.function(argument)
+        finally:
+            _STOP_FILE = None
 
 
 def _stop_workers(workers, running, grace):
