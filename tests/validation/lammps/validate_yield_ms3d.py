@@ -15,6 +15,12 @@ the per-run table and the statistics, and draws P(gamma_ms) and
         --outdir /path/to/runs --L 3 4 5 6 --sigma 0.09 0.11 0.13 --packings 50 --workers 1
 
 Re-running with more sizes, Sigmas or packings reuses every finished run.
+``--finished-only`` tabulates what is finished without running anything, and
+``--collapse`` adds a finite-size collapse of <gamma_ms>(Sigma, L)::
+
+    .venv/bin/python tests/validation/lammps/validate_yield_ms3d.py --outdir /path/to/runs \\
+        --L 4 5 6 7 8 --sigma 0.09 0.11 0.13 --finished-only --collapse --figure /tmp/collapse.png
+
 Results are recorded in ``tests/validation/lammps/README.md``.
 """
 
@@ -43,6 +49,38 @@ def finished_runs(outdir: Path, sizes, sigmas) -> dict:
             if any(abs(row["Sigma"] - s) < 1e-12 for s in sigmas):
                 rows.append(row)
     return rows_to_columns(rows, first=("Sigma", "L", "repeat", "seed", "gamma_ms", "status_code"))
+
+
+def collapse(cols, min_runs: int = 20, n_bootstrap: int = 30, seed: int = 0) -> dict:
+    """Houdayer-Hartmann collapses of ``<gamma_ms>(Sigma, L) = L^(beta/nu) f((Sigma - Sigma_c) L^(1/nu))``.
+
+    The paper (Table I) collapses its 3D data with Sigma_c = 0.1125,
+    nu ~ 1.5 and beta/nu ~ 0.6.  Groups ``(Sigma, L)`` with fewer than
+    ``min_runs`` runs that found an MS packing are left out (a few runs give
+    no error bar worth the name).  Two fits: every parameter free, and nu
+    fixed at the paper's 1.5; parameter errors from ``n_bootstrap`` run
+    resamples (:func:`contactnet.rheology.yield_scaling`).
+    """
+    from contactnet.rheology import yield_scaling, yield_statistics
+
+    sig = np.asarray(cols["Sigma"], dtype=float)
+    size = np.asarray(cols["L"], dtype=float)
+    g = np.asarray(cols["gamma_ms"], dtype=float)
+    ok = np.isfinite(g)
+    keep = ok.copy()
+    for s, L in {(a, b) for a, b in zip(sig[ok], size[ok])}:
+        at = ok & (sig == s) & (size == L)
+        if at.sum() < min_runs:
+            keep[at] = False
+    groups = sorted({(float(a), int(b)) for a, b in zip(sig[keep], size[keep])})
+    out = {"min_runs": min_runs, "n_bootstrap": n_bootstrap, "groups": [list(x) for x in groups]}
+    stats = yield_statistics(g[keep], sig[keep], size[keep], n_bootstrap=200, seed=seed)
+    for name, fixed in (("free", None), ("nu=1.5", {"nu": 1.5})):
+        r = yield_scaling(stats, fixed=fixed, n_bootstrap=n_bootstrap, seed=seed)
+        out[name] = {"Sigma_c": r.critical, "Sigma_c_err": r.critical_err, "nu": r.nu, "nu_err": r.nu_err,
+                     "beta_over_nu": r.size_exponent, "beta_over_nu_err": r.size_exponent_err, "cost": r.cost,
+                     "n_overlap": r.n_overlap, "collapses": r.collapses}
+    return out
 
 
 def figure(cols, stats, path: Path, dim: int):
@@ -103,6 +141,10 @@ def main(argv=None):
     ap.add_argument("--figure", type=Path, default=None)
     ap.add_argument("--finished-only", action="store_true",
                     help="tabulate the runs already finished under OUTDIR (run nothing)")
+    ap.add_argument("--collapse", action="store_true",
+                    help="also fit a finite-size collapse of <gamma_ms>(Sigma, L) (groups of >= --min-runs runs)")
+    ap.add_argument("--min-runs", type=int, default=20)
+    ap.add_argument("--bootstrap", type=int, default=30, help="run resamples for the collapse's errors")
     args = ap.parse_args(argv)
     fig = args.figure or HERE / "figures" / f"yield_ms{args.dim}d_gamma_ms.png"
     t0 = time.time()
@@ -114,6 +156,8 @@ def main(argv=None):
                                      params={"strain_limit": args.strain_limit},
                                      executor=Executor(workers=args.workers))
     summary = {k: np.asarray(v).tolist() for k, v in stats.items()}
+    if args.collapse:
+        summary["collapse"] = collapse(cols, args.min_runs, args.bootstrap)
     summary["wall_time_s"] = time.time() - t0
     print(json.dumps(summary, indent=1))
     fig.parent.mkdir(parents=True, exist_ok=True)
