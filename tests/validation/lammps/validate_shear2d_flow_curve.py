@@ -65,6 +65,10 @@ def main(argv=None):
     ap.add_argument("--lifetimes", type=Path, nargs="+", default=None,
                     help="only analyse the stress-controlled runs under these directories: the strain "
                          "each start flowed before it jammed")
+    ap.add_argument("--hazard-window", type=float, nargs=2, default=[0.2, 2.5], metavar=("START", "SPLIT"),
+                    help="--lifetimes: compare the jams per unit strain in (START, SPLIT] and after SPLIT")
+    ap.add_argument("--hazard-starts", type=int, default=10,
+                    help="--lifetimes: pool the targets with at least this many starts for the hazard")
     args = ap.parse_args(argv)
     if args.lifetimes:
         return lifetimes(args)
@@ -295,6 +299,34 @@ def stress_runs(dirs):
     return sorted(runs.values(), key=lambda r: (r["phi"], r["initial_rate"], r["target"], r["seed"]))
 
 
+def hazards(rows, start: float, split: float) -> dict:
+    """Is jamming a constant-hazard (exponential-lifetime) process in strain?  Two windows compared.
+
+    Over the starts that flowed past ``start`` (those that jammed before it
+    never left the start-up), the jams per unit strain flowed in
+    ``(start, split]`` and after ``split``.  A metastable flowing state that
+    decays at random has the same hazard in both; ``expected_late`` is the
+    number of late jams the early hazard predicts, and ``p_at_most_late``
+    the Poisson probability of seeing at most the observed number.
+    """
+    import math
+
+    late = [r for r in rows if r["strain"] > start]
+    early_jams = sum(r["jammed"] and r["strain"] <= split for r in late)
+    early_exposure = sum(min(r["strain"], split) - start for r in late)
+    at_risk = [r for r in late if r["strain"] > split]
+    late_jams = sum(r["jammed"] for r in at_risk)
+    late_exposure = sum(r["strain"] - split for r in at_risk)
+    h = early_jams / early_exposure if early_exposure > 0 else float("nan")
+    mu = h * late_exposure
+    p = math.exp(-mu) * sum(mu ** k / math.factorial(k) for k in range(late_jams + 1)) if mu == mu else float("nan")
+    return {"start": start, "split": split, "starts": len(rows), "past_start": len(late),
+            "early_jams": int(early_jams), "early_exposure": early_exposure,
+            "early_hazard": h, "at_risk_late": len(at_risk), "late_jams": int(late_jams),
+            "late_exposure": late_exposure, "late_hazard": late_jams / late_exposure if late_exposure > 0 else
+            float("nan"), "expected_late": mu, "p_at_most_late": p}
+
+
 def lifetimes(args):
     """The strain every stress-controlled start under ``args.lifetimes`` flowed before it jammed (no runs)."""
     rows = stress_runs(args.lifetimes)
@@ -335,6 +367,10 @@ def lifetimes(args):
         summary[f"phi={phi:g},initial_rate={r0:g}"] = dict(group, transient_rate_decreases=bool(
             np.any(np.nan_to_num(drop, nan=0.0) > 2.0)), transient_rate_max_drop_in_sem=float(np.nanmax(drop))
             if np.isfinite(drop).any() else float("nan"))
+        many = [x for x in np.unique(t) if (t == x).sum() >= args.hazard_starts]
+        if many:                        # targets with enough starts: the hazard of jamming, early against late
+            summary[f"phi={phi:g},initial_rate={r0:g}"]["hazard"] = dict(
+                hazards([r for r in sel if r["target"] in many], *args.hazard_window), targets=[float(x) for x in many])
         if len(targets):
             ax2.errorbar(targets, mean, yerr=np.nan_to_num(sem), fmt="-", color=pts.get_color(), lw=0.8, capsize=2)
         ax2.loglog(t[jam & real], rt[jam & real], "o", color=pts.get_color(), ms=4)
