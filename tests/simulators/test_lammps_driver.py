@@ -691,7 +691,7 @@ def test_done_record_matches_grid_values_within_the_folder_names_digits(tmp_path
 
 
 def test_a_packing_starts_no_further_sigma_once_its_batch_stopped(tmp_path, monkeypatch):
-    """run_yield_ms_packing returns the rows it has when its pool stopped early (stop_requested) before the next Sigma."""
+    """Once its pool has stopped early (stop_requested), run_yield_ms_packing returns its rows: no next Sigma."""
     from contactnet.workflows import lammps_runs
     from contactnet.workflows.lammps_runs import YieldMSPackingTask, _write_done, run_yield_ms_packing
 

@@ -26,7 +26,7 @@ __all__ = [
     "ANALYSES", "COLUMN_DOCS", "AnalysisOptions", "analyze_snapshot", "analyze_snapshots", "prepare_snapshot",
     "summarize", "format_summary", "AnalysisResult", "AnalysisTask", "analyze_inputs", "analyze_task", "plan_tasks",
     "write_analysis", "analysis_inputs",
-    "Executor", "default_workers", "run_tasks", "stop_requested", "FrameSelection", "InputSpec", "detect_kind", "expand_inputs",
-    "iter_frames", "parse_frames", "TABLE_GROUP", "SUMMARY_GROUP", "read_table", "write_table", "rows_to_columns",
-    "write_csv", "write_parquet", "write_summary", "read_summary",
+    "Executor", "default_workers", "run_tasks", "stop_requested", "FrameSelection", "InputSpec", "detect_kind",
+    "expand_inputs", "iter_frames", "parse_frames", "TABLE_GROUP", "SUMMARY_GROUP", "read_table", "write_table",
+    "rows_to_columns", "write_csv", "write_parquet", "write_summary", "read_summary",
 ]
