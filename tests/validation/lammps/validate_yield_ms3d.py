@@ -19,7 +19,10 @@ Re-running with more sizes, Sigmas or packings reuses every finished run.
 ``--collapse`` adds a finite-size collapse of <gamma_ms>(Sigma, L)::
 
     .venv/bin/python tests/validation/lammps/validate_yield_ms3d.py --outdir /path/to/runs \\
-        --L 4 5 6 7 8 --sigma 0.09 0.11 0.13 --finished-only --collapse --figure /tmp/collapse.png
+        --L 4 5 6 7 8 --sigma 0.09 0.11 0.13 --finished-only --collapse --figure /tmp/yms.png
+
+writes ``/tmp/yms.png`` (P(gamma_ms) of those runs) and the collapse beside it, ``/tmp/yms_collapse.png``
+and ``.json`` (``--collapse PATH`` draws it elsewhere).
 
 Results are recorded in ``tests/validation/lammps/README.md``.
 """
@@ -51,7 +54,7 @@ def finished_runs(outdir: Path, sizes, sigmas) -> dict:
     return rows_to_columns(rows, first=("Sigma", "L", "repeat", "seed", "gamma_ms", "status_code"))
 
 
-def collapse(cols, min_runs: int = 20, n_bootstrap: int = 30, seed: int = 0) -> dict:
+def collapse(cols, min_runs: int = 20, n_bootstrap: int = 30, seed: int = 0, figure_path: Path | None = None) -> dict:
     """Houdayer-Hartmann collapses of ``<gamma_ms>(Sigma, L) = L^(beta/nu) f((Sigma - Sigma_c) L^(1/nu))``.
 
     The paper (Table I) collapses its 3D data with Sigma_c = 0.1125,
@@ -59,7 +62,9 @@ def collapse(cols, min_runs: int = 20, n_bootstrap: int = 30, seed: int = 0) -> 
     ``min_runs`` runs that found an MS packing are left out (a few runs give
     no error bar worth the name).  Two fits: every parameter free, and nu
     fixed at the paper's 1.5; parameter errors from ``n_bootstrap`` run
-    resamples (:func:`contactnet.rheology.yield_scaling`).
+    resamples (:func:`contactnet.rheology.yield_scaling`).  With
+    ``figure_path``, draws the data and the nu = 1.5 collapse there
+    (:func:`contactnet.plotting.plot_scaling_collapse`).
     """
     from contactnet.rheology import yield_scaling, yield_statistics
 
@@ -77,6 +82,13 @@ def collapse(cols, min_runs: int = 20, n_bootstrap: int = 30, seed: int = 0) -> 
     stats = yield_statistics(g[keep], sig[keep], size[keep], n_bootstrap=200, seed=seed)
     for name, fixed in (("free", None), ("nu=1.5", {"nu": 1.5})):
         r = yield_scaling(stats, fixed=fixed, n_bootstrap=n_bootstrap, seed=seed)
+        if figure_path is not None and fixed is not None:
+            from contactnet.plotting import plot_scaling_collapse
+
+            fig = plot_scaling_collapse(r, logy=True, size=(9, 3.6), dpi=110,
+                                        title=f"<gamma_ms>(Sigma, L), L = {min(size[keep]):g}-{max(size[keep]):g}: "
+                                              f"collapse with nu fixed at 1.5 (cost {r.cost:.2f})")
+            fig.savefig(figure_path)
         out[name] = {"Sigma_c": r.critical, "Sigma_c_err": r.critical_err, "nu": r.nu, "nu_err": r.nu_err,
                      "beta_over_nu": r.size_exponent, "beta_over_nu_err": r.size_exponent_err, "cost": r.cost,
                      "n_overlap": r.n_overlap, "collapses": r.collapses}
@@ -141,8 +153,9 @@ def main(argv=None):
     ap.add_argument("--figure", type=Path, default=None)
     ap.add_argument("--finished-only", action="store_true",
                     help="tabulate the runs already finished under OUTDIR (run nothing)")
-    ap.add_argument("--collapse", action="store_true",
-                    help="also fit a finite-size collapse of <gamma_ms>(Sigma, L) (groups of >= --min-runs runs)")
+    ap.add_argument("--collapse", nargs="?", const=True, default=None, type=Path, metavar="FIGURE",
+                    help="also fit a finite-size collapse of <gamma_ms>(Sigma, L) (groups of >= --min-runs runs) "
+                         "and draw it to FIGURE (default: beside --figure, *_collapse.png) with a .json beside it")
     ap.add_argument("--min-runs", type=int, default=20)
     ap.add_argument("--bootstrap", type=int, default=30, help="run resamples for the collapse's errors")
     args = ap.parse_args(argv)
@@ -156,8 +169,14 @@ def main(argv=None):
                                      params={"strain_limit": args.strain_limit},
                                      executor=Executor(workers=args.workers))
     summary = {k: np.asarray(v).tolist() for k, v in stats.items()}
-    if args.collapse:
-        summary["collapse"] = collapse(cols, args.min_runs, args.bootstrap)
+    if args.collapse:                   # a figure and a .json of its own, beside the P(gamma_ms) figure
+        path = (args.collapse if isinstance(args.collapse, Path) else
+                fig.with_name(fig.stem.replace("_gamma_ms", "") + "_collapse.png"))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.with_suffix(".json").write_text(json.dumps(
+            dict(collapse(cols, args.min_runs, args.bootstrap, figure_path=path), L=args.L, Sigma=args.sigma),
+            indent=1))
+        print(f"collapse: {path} and {path.with_suffix('.json')}")
     summary["wall_time_s"] = time.time() - t0
     print(json.dumps(summary, indent=1))
     fig.parent.mkdir(parents=True, exist_ok=True)
