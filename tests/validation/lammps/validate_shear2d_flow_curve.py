@@ -214,13 +214,24 @@ def flow_lifetime(rate, strain, rate_min):
     strain where that final stretch at the floor began.  A start still
     flowing at the end is censored: ``(False, total strain)``.
     """
-    floor = np.asarray(rate) <= 1.5 * rate_min
     strain = np.asarray(strain)
-    if not floor[-1]:
+    first = final_floor_start(rate, rate_min)
+    if first == len(strain):
         return False, float(strain[-1])
-    moving = np.flatnonzero(~floor)
-    first = 0 if len(moving) == 0 else moving[-1] + 1          # the final stretch at the floor
     return True, float(strain[first])
+
+
+def final_floor_start(rate, rate_min) -> int:
+    """Index of the first row of the final stretch at the controller's floor (``len(rate)`` when not at it).
+
+    The floor is ``rate <= rate_min`` within 50 %; :func:`flow_lifetime`
+    and :func:`transient_mean` both cut a start's rows here.
+    """
+    floor = np.asarray(rate) <= 1.5 * rate_min
+    if not floor[-1]:
+        return len(floor)
+    moving = np.flatnonzero(~floor)
+    return 0 if len(moving) == 0 else int(moving[-1]) + 1
 
 
 def transient_mean(rate, shear_stress, rate_min):
@@ -237,10 +248,7 @@ def transient_mean(rate, shear_stress, rate_min):
     gives its first row.
     """
     rate, shear_stress = np.asarray(rate), np.asarray(shear_stress)
-    floor = rate <= 1.5 * rate_min
-    moving = np.flatnonzero(~floor)
-    end = len(floor) if not floor[-1] else (0 if len(moving) == 0 else moving[-1] + 1)
-    end = max(end, 1)
+    end = max(final_floor_start(rate, rate_min), 1)
     return float(np.mean(rate[:end])), float(np.mean(shear_stress[:end]))
 
 
@@ -364,12 +372,13 @@ def lifetimes(args):
         sem = np.array([group[f"{x:g}"]["transient_rate_sem"] for x in targets])
         # a decrease of the transient-averaged rate between neighbouring targets, beyond twice its combined error
         drop = -np.diff(mean) / np.hypot(sem[1:], sem[:-1])
-        summary[f"phi={phi:g},initial_rate={r0:g}"] = dict(group, transient_rate_decreases=bool(
+        key = f"phi={phi:g},initial_rate={r0:g}"
+        summary[key] = dict(group, transient_rate_decreases=bool(
             np.any(np.nan_to_num(drop, nan=0.0) > 2.0)), transient_rate_max_drop_in_sem=float(np.nanmax(drop))
             if np.isfinite(drop).any() else float("nan"))
         many = [x for x in np.unique(t) if (t == x).sum() >= args.hazard_starts]
         if many:                        # targets with enough starts: the hazard of jamming, early against late
-            summary[f"phi={phi:g},initial_rate={r0:g}"]["hazard"] = dict(
+            summary[key]["hazard"] = dict(
                 hazards([r for r in sel if r["target"] in many], *args.hazard_window), targets=[float(x) for x in many])
         if len(targets):
             ax2.errorbar(targets, mean, yerr=np.nan_to_num(sem), fmt="-", color=pts.get_color(), lw=0.8, capsize=2)

@@ -82,16 +82,16 @@ def collapse(cols, min_runs: int = 20, n_bootstrap: int = 30, seed: int = 0, fig
     stats = yield_statistics(g[keep], sig[keep], size[keep], n_bootstrap=200, seed=seed)
     for name, fixed in (("free", None), ("nu=1.5", {"nu": 1.5})):
         r = yield_scaling(stats, fixed=fixed, n_bootstrap=n_bootstrap, seed=seed)
-        if figure_path is not None and fixed is not None:
-            from contactnet.plotting import plot_scaling_collapse
-
-            fig = plot_scaling_collapse(r, logy=True, size=(9, 3.6), dpi=110,
-                                        title=f"<gamma_ms>(Sigma, L), L = {min(size[keep]):g}-{max(size[keep]):g}: "
-                                              f"collapse with nu fixed at 1.5 (cost {r.cost:.2f})")
-            fig.savefig(figure_path)
         out[name] = {"Sigma_c": r.critical, "Sigma_c_err": r.critical_err, "nu": r.nu, "nu_err": r.nu_err,
                      "beta_over_nu": r.size_exponent, "beta_over_nu_err": r.size_exponent_err, "cost": r.cost,
                      "n_overlap": r.n_overlap, "collapses": r.collapses}
+    if figure_path is not None:         # the last fit, nu = 1.5
+        from contactnet.plotting import plot_scaling_collapse
+
+        fig = plot_scaling_collapse(r, logy=True, size=(9, 3.6), dpi=110,
+                                    title=f"<gamma_ms>(Sigma, L), L = {min(size[keep]):g}-{max(size[keep]):g}: "
+                                          f"collapse with nu fixed at 1.5 (cost {r.cost:.2f})")
+        fig.savefig(figure_path)
     return out
 
 
